@@ -6,9 +6,10 @@ interrupted run leaves either the old file or the new one, never half of one.  A
 provenance record ``<name>.provenance.json`` is written beside each result (after it),
 holding the parameters, seed, package versions, the input result files this process
 resolved before writing (:func:`wmrcore.paths.resolved_inputs`: ``run`` or
-``reference``, repository-relative path, SHA-256), git revision, date and the machine
+``reference``, repository-relative path, SHA-256), git revision, date, the machine
 (:func:`wmrcore.machine.describe`: CPU, numpy's SIMD targets, BLAS kernel, OS, libc,
-Python); :func:`read_table`
+Python) and the numeric environment in effect (:func:`wmrcore.numerics.state`: whether
+numpy's loops and OpenBLAS's kernel were those of the pin); :func:`read_table`
 checks that the record exists and names the file's SHA-256, so a result without a
 matching record is never trusted.
 
@@ -35,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from . import machine as _machine
+from . import numerics as _numerics
 from . import paths as _paths
 from .paths import REPO_ROOT
 
@@ -45,9 +47,10 @@ __all__ = ["atomic_write_bytes", "atomic_write_text", "write_json", "read_json",
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 
-#: Provenance keys that say when, from which commit and on which machine a file was
-#: written: an identical result written again leaves the old record in place.
-VOLATILE: tuple[str, ...] = ("date", "git_revision", "machine")
+#: Provenance keys that say when, from which commit, on which machine and in which numeric
+#: environment a file was written: an identical result written again leaves the old record
+#: in place — unless the old record lacks one of them, which the new record then adds.
+VOLATILE: tuple[str, ...] = ("date", "git_revision", "machine", "numerics")
 
 _PACKAGES = ("numpy", "scipy", "matplotlib", "filterpy", "papermill", "wmrcore")
 
@@ -137,7 +140,8 @@ def provenance(params: Mapping[str, Any], seed: Any = None) -> dict[str, Any]:
     :meth:`wmrcore.paths.Outputs.input` (sorted ``{"name", "source", "path", "sha256"}``
     records; ``[]`` when none) — deterministic, so an identical rerun leaves the record
     byte-identical.  ``machine`` (:func:`wmrcore.machine.describe`) names where the file
-    was computed; like ``date`` it is not compared when deciding whether a rerun left a
+    was computed and ``numerics`` (:func:`wmrcore.numerics.state`) whether it ran at the
+    numeric pin; like ``date`` they are not compared when deciding whether a rerun left a
     result unchanged.
     """
     versions = {}
@@ -155,6 +159,7 @@ def provenance(params: Mapping[str, Any], seed: Any = None) -> dict[str, Any]:
         "git_revision": _git_revision(),
         "date": _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat(),
         "machine": _machine.describe(),
+        "numerics": _numerics.state(),
     }
 
 
@@ -174,7 +179,9 @@ def write_with_provenance(path: str | os.PathLike[str], data: bytes,
 
     If the file already holds exactly ``data`` and the old record has the same
     parameters, seed and versions, nothing is rewritten (so a rerun leaves the
-    committed files byte-identical).
+    committed files byte-identical) — unless the old record lacks a key of
+    :data:`VOLATILE` (a record written before the key existed): then the record alone is
+    rewritten, the result file is left as it is.
     """
     path = Path(path)
     prov_path = _provenance_path(path)
@@ -187,6 +194,9 @@ def write_with_provenance(path: str | os.PathLike[str], data: bytes,
             old = read_json(prov_path)
             if (old.get("sha256") == digest and sha256(path) == digest
                     and _deterministic(old) == _deterministic(record)):
+                if all(k in old for k in VOLATILE):
+                    return path
+                write_json(prov_path, record)
                 return path
         except ValueError:
             pass
