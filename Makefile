@@ -3,6 +3,10 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+# Every command that computes runs at the numeric pin (wmrcore/numerics.py: numpy's AVX2
+# loops and OpenBLAS's Haswell kernel on any x86-64 CPU with AVX2 or better, so the results
+# are the same bits on every such machine); WMR_NATIVE_SIMD=1 opts out.
+PINNED := $(PY) -m wmrcore.numerics exec --
 
 .PHONY: setup book book-full test check lint clean
 
@@ -18,23 +22,23 @@ setup: $(STAMP)
 # Every notebook executed by papermill as a doit task (only those whose inputs changed),
 # then the Jupyter Book build.
 book: setup
-	$(PY) -m wmrcore reproduce
+	$(PINNED) $(PY) -m wmrcore reproduce
 
 # The full-size studies (notebooks/params/*.full.yaml) recomputed into data/results/full/,
 # one at a time and niced, then the book (which shows them where they exist).
 book-full: setup
-	nice -n 10 $(PY) -m wmrcore.pipeline.full
-	$(PY) -m wmrcore reproduce
+	$(PINNED) nice -n 10 $(PY) -m wmrcore.pipeline.full
+	$(PINNED) $(PY) -m wmrcore reproduce
 
 # The test suite never writes the tracked tree: it builds and checks the book in a scratch
 # copy (tests/conftest.py); the last test asserts `git status` is unchanged.
 test: setup
-	$(PY) -m pytest -q
+	$(PINNED) $(PY) -m pytest -q
 
 # Re-execute every notebook in a scratch copy and compare with data/results (exit 1 on any
 # disagreement; the table goes to book/generated/reproducibility_check.md).
 check: setup
-	$(PY) -m wmrcore reproduce --check
+	$(PINNED) $(PY) -m wmrcore reproduce --check
 
 lint: setup
 	$(VENV)/bin/ruff check .

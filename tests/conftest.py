@@ -61,6 +61,14 @@ def pytest_sessionstart(session):
     _TREE_AT_START.append(_tracked_state())
 
 
+def pytest_report_header(config):
+    """Say whether this process computes at the numeric pin (``make test`` runs it so; the
+    notebooks, nbval and the check's scratch run are pinned either way)."""
+    from wmrcore import machine, numerics
+
+    return f"wmr numerics: {numerics.summary(machine.describe())}"
+
+
 #: Time allowed to the first test that needs the scratch build (it executes every notebook
 #: and builds the book; pytest-timeout counts fixture set-up in the test's time).
 SCRATCH_TIMEOUT = 3600

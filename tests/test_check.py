@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wmrcore import cli, paths, store
+from wmrcore import cli, numerics, paths, store
 from wmrcore.pipeline import check, compare
 
 
@@ -28,6 +28,13 @@ def test_reference_reproduces_on_this_machine(scratch_check):
     assert scratch_check.status == 0, scratch_check.log[-6000:]
     snippet = scratch_check.root / "book" / "generated" / check.SNIPPET
     assert snippet.is_file() and "numbers compared" in snippet.read_text(encoding="utf-8")
+    if numerics.available() and numerics.state()["pinned"]:
+        # at the pin: every result file bit for bit, nothing "within tolerance" or chaotic
+        assert "result files compared bit for bit" in scratch_check.log
+        assert "with tolerances" not in scratch_check.log, scratch_check.log[-3000:]
+        total = next(r for r in table.splitlines() if r.startswith("| **all**"))
+        cells = [c.strip() for c in total.strip("|").split("|")]
+        assert cells[3] == "0" and cells[4] == "0", total   # within tolerance, chaotic
 
 
 def _copy(tmp_path: Path, *names: str) -> tuple[Path, Path]:
@@ -97,11 +104,13 @@ def test_a_number_moved_beyond_tolerance_fails_and_within_passes(tmp_path):
     value = holder[key]
     holder[key] = value * (1 + 1e-12)                   # within RTOL = 1e-9
     (ref / "convergence.json").write_text(json.dumps(data))
-    [rep] = check.compare_trees(ref, run)
+    [rep] = check.compare_trees(ref, run, exact=False)
     assert rep.ok and rep.within == 1 and 0 < rep.worst < compare.RTOL
+    [rep] = check.compare_trees(ref, run, exact=True)    # bit for bit: refused
+    assert not rep.ok and "accepted 0e+00" in rep.problems[0]
     holder[key] = value * (1 + 1e-6)                    # beyond
     (ref / "convergence.json").write_text(json.dumps(data))
-    [rep] = check.compare_trees(ref, run)
+    [rep] = check.compare_trees(ref, run, exact=False)
     assert not rep.ok and "relative difference 1.0e-06" in rep.problems[0]
 
 
@@ -157,8 +166,10 @@ def test_chaotic_costs_are_compared_statistically(tmp_path):
         return out
 
     ref, run = _mce_pair(tmp_path / "a", chaotic, redrawn)
-    rep = next(r for r in check.compare_trees(ref, run) if r.name == "mce_t.csv")
+    rep = next(r for r in check.compare_trees(ref, run, exact=False) if r.name == "mce_t.csv")
     assert rep.ok and rep.chaotic == 20
+    rep = next(r for r in check.compare_trees(ref, run, exact=True) if r.name == "mce_t.csv")
+    assert not rep.ok           # at the pin a chaotic trial must reproduce its bits too
 
     def moved_unflagged(costs):     # a trial that is not flagged moves: a disagreement
         out = redrawn(costs)
@@ -166,7 +177,7 @@ def test_chaotic_costs_are_compared_statistically(tmp_path):
         return out
 
     ref, run = _mce_pair(tmp_path / "b", chaotic, moved_unflagged)
-    rep = next(r for r in check.compare_trees(ref, run) if r.name == "mce_t.csv")
+    rep = next(r for r in check.compare_trees(ref, run, exact=False) if r.name == "mce_t.csv")
     assert not rep.ok and "row 43, column cost" in rep.problems[0]   # C3 trial 1
 
     def shifted(costs):             # chaotic costs from another distribution: refused
@@ -175,7 +186,7 @@ def test_chaotic_costs_are_compared_statistically(tmp_path):
         return out
 
     ref, run = _mce_pair(tmp_path / "c", chaotic, shifted)
-    rep = next(r for r in check.compare_trees(ref, run) if r.name == "mce_t.csv")
+    rep = next(r for r in check.compare_trees(ref, run, exact=False) if r.name == "mce_t.csv")
     assert not rep.ok and "distributed differently" in rep.problems[0]
 
 

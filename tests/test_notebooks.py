@@ -30,6 +30,8 @@ from pathlib import Path
 
 import pytest
 
+from wmrcore import numerics
+
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted(p.stem for p in (ROOT / "notebooks").glob("*.ipynb"))
 JOBS = 2
@@ -38,7 +40,7 @@ JOBS = 2
 def _nbval(name: str, tmp: Path) -> tuple[int, str]:
     out = tmp / name
     out.mkdir(parents=True, exist_ok=True)
-    env = dict(os.environ)
+    env = numerics.environ()        # the kernels compute at the numeric pin
     env["WMR_OUTPUT_DIR"] = str(out)
     env["MPLBACKEND"] = "Agg"
     env["WMR_NO_PROGRESS"] = "1"

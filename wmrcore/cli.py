@@ -231,6 +231,9 @@ def _add_reproduce(sub: Any) -> None:
                         "temporary folder) and compare its results with data/results number "
                         "by number; prints a table, exit 1 on any disagreement (with --book "
                         "the copy's book is built too)")
+    p.add_argument("--full", action="store_true",
+                   help="with --check: also recompute the committed full-size studies in the "
+                        "copy and compare them with data/results/full (about half an hour)")
 
 
 def run_simulate(args: argparse.Namespace) -> dict[str, Any]:
@@ -339,10 +342,12 @@ def run_reproduce(args: argparse.Namespace) -> int:
         On a bad option, notebook name or parameter (before anything is written).
     """
     from .pipeline import reproduce
+    from .pipeline.params import UsageError
 
+    if args.full and not args.check:
+        raise UsageError("--full works with --check only")
     if args.check:
         from .pipeline.check import run_check
-        from .pipeline.params import UsageError
 
         clash = [o for o, v in (("-f", args.parameters), ("--only", args.only),
                                 ("--in-place", args.in_place), ("--list", args.list),
@@ -352,7 +357,7 @@ def run_reproduce(args: argparse.Namespace) -> int:
                              f"takes no {', '.join(clash)}")
         if args.jobs < 1:
             raise UsageError(f"-j/--jobs must be >= 1, got {args.jobs}")
-        return run_check(args.out, build=args.book, jobs=args.jobs)
+        return run_check(args.out, build=args.book, jobs=args.jobs, full=args.full)
     build = True if args.book else (False if args.no_book else None)
     return reproduce(only=args.only, params_file=args.parameters, out_dir=args.out,
                      force=args.force, in_place=args.in_place, jobs=args.jobs, build=build,

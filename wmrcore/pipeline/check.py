@@ -9,18 +9,22 @@ committed ``data/results`` (:func:`compare_trees`) and the summary cells nbval c
 (``# NBVAL_CHECK_OUTPUT``) of the executed notebooks with the committed notebooks
 (:func:`compare_notebooks`):
 
-* every word (a verdict, a controller name, a label) must be identical — a string that
-  holds numbers must keep its words, and each number in it may move by one unit of its
-  last printed digit at most (a printed rounding of a number within tolerance);
-* every number nbval compares must be identical;
-* every other number must agree within ``RTOL`` relative (or ``ATOL`` absolute near
-  zero), or within the stated bound of its file (``BOUNDS``: results that aggregate
-  chaotic trials, with the reason) — see :mod:`wmrcore.pipeline.compare`;
-* the costs of **chaotic** MCE trials (:mod:`wmrcore.mce.chaos`, flagged in
-  ``mce_<name>_chaos.csv`` by the run or the reference) are compared only statistically:
+* where both sides were computed at the numeric pin (:mod:`wmrcore.numerics`; their
+  provenance records say so), **bit for bit**: every number, every word and every MCE
+  trial's cost identical — on every x86-64 CPU with AVX2 or better;
+* otherwise (a CPU the pin cannot cover, or a run with ``WMR_NATIVE_SIMD``), **with
+  tolerances**: every word identical — a string that holds numbers must keep its words,
+  and each number in it may move by one unit of its last printed digit at most; every
+  number nbval compares identical; every other number within ``RTOL`` relative (or
+  ``ATOL`` absolute near zero), or, in a file derived from chaotic trials (found from its
+  provenance, :func:`~wmrcore.pipeline.compare.derived_from_chaos`), within
+  ``DERIVED_BOUND``; the costs of **chaotic** MCE trials (:mod:`wmrcore.mce.chaos`,
+  flagged in ``mce_<name>_chaos.csv`` by the run or the reference) only statistically:
   their number per controller (within ``CHAOTIC_COUNT_SLACK``) and their distribution
   (two-sample Kolmogorov–Smirnov test, p ≥ ``KS_ALPHA``).
 
+One line (:func:`machines_line`) names the machine(s) that made the reference and the one
+that ran the check, and how many files were compared bit for bit.
 :func:`markdown_table` prints one row per file (numbers compared, identical, within
 tolerance, chaotic, worst relative difference); :func:`run_check` runs it all, writes the
 table to ``book/generated/reproducibility_check.md`` (of the scratch copy and of the
@@ -41,23 +45,56 @@ import tempfile
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
-from .. import paths, store
-from .compare import NUMBER, FileReport, compare_files
+from .. import numerics, paths, store
+from .compare import NUMBER, FileReport, bound_of, compare_files, derived_from_chaos, read_csv
 from .present import is_summary_cell
 
 __all__ = ["scratch_copy", "compare_trees", "compare_notebooks", "markdown_table",
-           "run_check", "check_copy", "SNIPPET"]
+           "run_check", "check_copy", "check_full", "machines_line", "SNIPPET"]
 
 #: The generated table of the last check (included by the chapter Reproducibility).
 SNIPPET = "reproducibility_check.md"
 
 
-def compare_trees(ref_dir: Path, run_dir: Path) -> list[FileReport]:
+def _records(folder: Path) -> dict[str, dict]:
+    """File name → provenance record of every result in ``folder`` ({} where unreadable)."""
+    out = {}
+    for prov in folder.glob("*.provenance.json"):
+        try:
+            out[prov.name[: -len(".provenance.json")]] = store.read_json(prov)
+        except ValueError:
+            out[prov.name[: -len(".provenance.json")]] = {}
+    return out
+
+
+def _flagged(folder: Path) -> dict[str, int]:
+    """MCE table name → its number of trials flagged chaotic (``mce_<name>_chaos.csv``)."""
+    out = {}
+    for flags in folder.glob("mce_*_chaos.csv"):
+        rows = read_csv(flags)[1:]
+        out[flags.name.replace("_chaos.csv", ".csv")] = sum(r[2] == "1" for r in rows)
+    return out
+
+
+def compare_trees(ref_dir: Path, run_dir: Path, *, exact: bool | None = None
+                  ) -> list[FileReport]:
     """Compare every result file (provenance records: their parameters and seed) of two
-    ``data/results`` folders; a file on one side only is a disagreement."""
+    ``data/results`` folders; a file on one side only is a disagreement.
+
+    Parameters
+    ----------
+    exact : bool, optional
+        Compare bit for bit (True) or with tolerances (False); default: bit for bit for each
+        file whose records on both sides say it was computed at the numeric pin
+        (:func:`wmrcore.numerics.pinned_in`) or that is byte-identical on both sides, with
+        tolerances otherwise.
+    """
     ref_dir, run_dir = Path(ref_dir), Path(run_dir)
     names = sorted({p.name for p in ref_dir.iterdir() if p.is_file()}
                    | {p.name for p in run_dir.iterdir() if p.is_file()})
+    rec_a, rec_b = _records(ref_dir), _records(run_dir)
+    flagged = {**_flagged(run_dir), **_flagged(ref_dir)}
+    derived = derived_from_chaos({**rec_b, **rec_a}, flagged)
     reports = []
     for n in names:
         if n.endswith(".provenance.json") or n.startswith("."):
@@ -68,15 +105,39 @@ def compare_trees(ref_dir: Path, run_dir: Path) -> list[FileReport]:
             rep.problem("only in the " + ("run" if rb.is_file() else "reference"))
             reports.append(rep)
             continue
-        rep = compare_files(ra, rb, n)
-        pa, pb = (ra.with_name(n + ".provenance.json"), rb.with_name(n + ".provenance.json"))
-        if pa.is_file() and pb.is_file():
-            ja, jb = store.read_json(pa), store.read_json(pb)
-            for key in ("parameters", "seed"):
-                if ja.get(key) != jb.get(key):
-                    rep.problem(f"provenance {key} differ")
+        ja, jb = rec_a.get(n, {}), rec_b.get(n, {})
+        pinned = (numerics.pinned_in(ja.get("machine"))
+                  and numerics.pinned_in(jb.get("machine")))
+        bitwise = (pinned or ra.read_bytes() == rb.read_bytes()) if exact is None else exact
+        rep = compare_files(ra, rb, n, exact=bitwise, bound=bound_of(n, derived, flagged))
+        for key in ("parameters", "seed"):
+            if ja and jb and ja.get(key) != jb.get(key):
+                rep.problem(f"provenance {key} differ")
         reports.append(rep)
     return reports
+
+
+def machines_line(ref_dir: Path, reports: Sequence[FileReport],
+                  here: dict | None = None) -> str:
+    """One line: which machine(s) made the reference, which runs the check (``here``,
+    default this process's :func:`wmrcore.machine.describe`; its notebooks run at the
+    numeric pin), and how the files were compared."""
+    from ..machine import describe
+
+    seen: dict[str, int] = {}
+    for rec in _records(Path(ref_dir)).values():
+        key = numerics.summary(rec.get("machine"))
+        seen[key] = seen.get(key, 0) + 1
+    made = "; ".join(k if len(seen) == 1 else f"{k} ({v} file{'s' * (v != 1)})"
+                     for k, v in sorted(seen.items(), key=lambda kv: -kv[1]))
+    files = [r for r in reports if not r.name.startswith("notebooks/")]
+    exact = sum(r.exact for r in files)
+    how = (f"all {exact} result files compared bit for bit" if exact == len(files) else
+           f"{exact} result files compared bit for bit, {len(files) - exact} with tolerances "
+           "(a side was not computed at the numeric pin: its loops differ in the last bits, "
+           "see the chapter Reproducibility)")
+    return (f"reference made on {made}; this check runs on "
+            f"{numerics.summary(here or describe())}: {how}")
 
 
 # ------------------------------------------------------------------ notebooks
@@ -159,12 +220,14 @@ def scratch_copy(dest: Path, root: Path = paths.REPO_ROOT) -> Path:
     return dest
 
 
-def _in_copy(copy: Path, args: Sequence[str]) -> subprocess.CompletedProcess[str]:
-    """``python -m wmrcore reproduce ARGS`` in the copy, with the copy's package; in a
-    session of its own, so an interrupted check ends the notebooks it started too."""
-    env = {k: v for k, v in os.environ.items() if k != paths.ENV_VAR}
+def _in_copy(copy: Path, args: Sequence[str], module: Sequence[str] = ("wmrcore", "reproduce")
+             ) -> subprocess.CompletedProcess[str]:
+    """``python -m wmrcore reproduce ARGS`` (or ``python -m MODULE ARGS``) in the copy, with
+    the copy's package, at the numeric pin; in a session of its own, so an interrupted
+    check ends the notebooks it started too."""
+    env = {k: v for k, v in numerics.environ().items() if k != paths.ENV_VAR}
     env["PYTHONPATH"] = str(copy) + os.pathsep + env.get("PYTHONPATH", "")
-    cmd = [sys.executable, "-m", "wmrcore", "reproduce", *args]
+    cmd = [sys.executable, "-m", *module, *args]
     proc = subprocess.Popen(cmd, cwd=copy, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
@@ -180,7 +243,7 @@ def _in_copy(copy: Path, args: Sequence[str]) -> subprocess.CompletedProcess[str
 
 
 def run_check(scratch: str | os.PathLike[str] | None = None, *, build: bool = False,
-              jobs: int = 2, out: Callable[[str], None] = print) -> int:
+              jobs: int = 2, full: bool = False, out: Callable[[str], None] = print) -> int:
     """Rebuild every result in a scratch copy and compare it with ``data/results``.
 
     Parameters
@@ -192,6 +255,10 @@ def run_check(scratch: str | os.PathLike[str] | None = None, *, build: bool = Fa
         ``<scratch>/_build/html``).
     jobs : int
         Parallel notebooks.
+    full : bool
+        Also recompute the committed full-size studies in the copy
+        (``python -m wmrcore.pipeline.full``, about half an hour on two cores) and compare
+        each with ``data/results/full/<study>/data`` (:func:`check_full`).
 
     Returns
     -------
@@ -213,6 +280,8 @@ def run_check(scratch: str | os.PathLike[str] | None = None, *, build: bool = Fa
         out(f"check FAILED: the pipeline failed in the scratch copy\n{proc.stderr[-4000:]}")
         return 1
     status, _ = check_copy(copy, out=out)
+    if full:
+        status = max(status, check_full(copy, out=out)[0])
     if build:
         proc = _in_copy(copy, ["-j", str(jobs)])
         out(proc.stdout.rstrip()[-2000:])
@@ -220,6 +289,42 @@ def run_check(scratch: str | os.PathLike[str] | None = None, *, build: bool = Fa
             out(f"check: the book build in the scratch copy FAILED\n{proc.stderr[-4000:]}")
             return 1
     return status
+
+
+def check_full(copy: Path, *, reference: Path = paths.RESULTS / "full",
+               out: Callable[[str], None] = print) -> tuple[int, list[FileReport]]:
+    """Recompute every committed full-size study in the scratch ``copy`` and compare its
+    result files with the committed ones (as :func:`compare_trees` does: bit for bit where
+    both sides were computed at the numeric pin).
+
+    Returns
+    -------
+    (int, list of FileReport)
+        0 when every full-size study agrees, else 1.
+    """
+    studies = sorted(p.name for p in Path(reference).iterdir() if (p / "data").is_dir())
+    out(f"check --full: recomputing {len(studies)} full-size studies in {copy}")
+    proc = _in_copy(copy, ["--budget-min", "1e9", *[a for s in studies for a in ("--only", s)]],
+                    module=("wmrcore.pipeline.full",))
+    if proc.returncode != 0:
+        out(f"check --full FAILED: the full-size runs failed\n{proc.stderr[-4000:]}")
+        return 1, []
+    reports = []
+    for st in studies:
+        for rep in compare_trees(Path(reference) / st / "data",
+                                 copy / "data" / "results" / "full" / st / "data"):
+            rep.name = f"full/{st}/{rep.name}"
+            rep.problems = [f"full/{st}/{p}" for p in rep.problems]
+            reports.append(rep)
+    out(markdown_table(reports))
+    bad = [p for r in reports for p in r.problems]
+    if bad:
+        out(f"check --full FAILED: {len(bad)} disagreement(s); the first: {bad[0]}")
+        return 1, reports
+    exact = sum(r.exact for r in reports)
+    out(f"check --full passed: {len(reports)} full-size result files agree "
+        f"({exact} bit for bit)")
+    return 0, reports
 
 
 def check_copy(copy: Path, *, reference: Path = paths.RESULTS,
@@ -236,12 +341,14 @@ def check_copy(copy: Path, *, reference: Path = paths.RESULTS,
     """
     copy = Path(copy)
     reports = compare_trees(reference, copy / "data" / "results")
+    line = machines_line(reference, reports)
     reports += compare_notebooks(notebooks, copy / "book" / "notebooks")
     table = markdown_table(reports)
     if snippet:
         for folder in (copy / "book" / "generated", paths.GENERATED):
-            store.atomic_write_text(folder / SNIPPET, table)
+            store.atomic_write_text(folder / SNIPPET, table + "\n" + line + "\n")
     out(table)
+    out(line)
     if any(not r.ok for r in reports):
         first = next(p for r in reports for p in r.problems)
         n = sum(len(r.problems) for r in reports)

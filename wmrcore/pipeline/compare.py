@@ -1,11 +1,18 @@
 """Number-by-number comparison of two result files (the engine of
 :mod:`wmrcore.pipeline.check`).
 
-A :class:`FileReport` counts, for one file, the numbers compared, those identical, those
-within :data:`RTOL` (or :data:`ATOL` near zero), those *chaotic* — the costs of MCE trials
-flagged by :mod:`wmrcore.mce.chaos`, compared only by their count and distribution, and
-numbers of a file of :data:`BOUNDS` beyond :data:`RTOL` but within the file's stated
-bound — and the worst relative difference; every word must be identical.
+Two modes.  **Bit for bit** (``exact=True``): where the reference and the run were both
+computed at the numeric pin (:mod:`wmrcore.numerics`: numpy's AVX2 loops and OpenBLAS's
+Haswell kernel, the same loops on every x86-64 CPU with AVX2 or better), every number,
+every word and every MCE trial's cost must be identical — no tolerance.  **With
+tolerances** (a side computed with other loops: a CPU the pin cannot cover, such as
+aarch64, or a run that opted out with ``WMR_NATIVE_SIMD``): a :class:`FileReport` counts
+the numbers compared, those identical, those within :data:`RTOL` (or :data:`ATOL` near
+zero), those *chaotic* — the costs of MCE trials flagged by :mod:`wmrcore.mce.chaos`,
+compared only by their count and distribution, and the numbers of a file *derived from
+chaotic trials* (:func:`derived_from_chaos`: found from what the file was computed from,
+its provenance) beyond :data:`RTOL` but within :data:`DERIVED_BOUND` — and the worst
+relative difference; every word must be identical.
 """
 
 from __future__ import annotations
@@ -13,45 +20,93 @@ from __future__ import annotations
 import csv
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from .. import store
 
-__all__ = ["RTOL", "ATOL", "BOUNDS", "KS_ALPHA", "CHAOTIC_COUNT_SLACK", "NUMBER",
-           "FileReport", "compare_files", "compare_text", "read_csv"]
+__all__ = ["RTOL", "ATOL", "DERIVED_BOUND", "DERIVED_FRACTION", "MCE_SIZE_KEYS", "KS_ALPHA",
+           "CHAOTIC_COUNT_SLACK", "NUMBER", "FileReport", "compare_files", "compare_text",
+           "read_csv", "derived_from_chaos", "bound_of"]
 
-#: Relative tolerance of every number that is neither compared by nbval nor chaotic.
+#: Relative tolerance (tolerance mode) of every number that is neither compared by nbval
+#: nor chaotic.
 RTOL = 1e-9
 #: Absolute tolerance for numbers near zero (a difference of rounding noise around 0).
 ATOL = 1e-12
-#: Files whose numbers aggregate chaotic trials:
-#: ``name -> (relative bound, largest fraction of the file's numbers, reason)``.  A number
-#: beyond :data:`RTOL` but within the bound counts as *chaotic*; more such numbers than the
-#: fraction is a disagreement.  Each bound is about ten times the worst difference measured
-#: between an AVX2 machine (numpy X86_V3, OpenBLAS Haswell) and the AVX-512 machine that
-#: made the reference, as a power of ten (book chapter Reproducibility); each fraction
-#: about twice the measured one.
-BOUNDS: dict[str, tuple[float, float, str]] = {
-    "mce_paper.csv": (1e-7, 0.002, "MCE trials near a limit cycle that the 1e-12 m test "
-                      "does not flag amplify a last-bit difference of sin/cos (measured: 4 "
-                      "C3 costs, worst 8.9e-9)"),
-    "claims.json": (1e-2, 0.02, "paired comparisons and intervals over MCE trials, chaotic "
-                    "ones included (measured: 12 numbers, worst 5.7e-4)"),
-    "map_mce_grid.json": (1e-1, 0.07, "paired intervals over the MCE trials of each cell, "
-                          "chaotic ones included (measured: 76 numbers, worst 5.9e-3)"),
-    "map_limit_cycle.json": (1.0, 0.02, "costs of gain cells inside the limit cycle: "
-                             "chaotic (measured: 21 numbers, worst 1.2e-1)"),
-    "study_order_n.json": (1.0, 0.05, "medians over gain draws that include chaotic "
-                           "trials (measured: 3 numbers, worst 3.9e-2)"),
-}
+#: Tolerance mode: a number of a file derived from chaotic trials may move by up to this
+#: much (relative) — a chaotic trial's cost is a property of the loops as much as of the
+#: gains (:mod:`wmrcore.mce.chaos`) ...
+DERIVED_BOUND = 1.0
+#: ... in at most this fraction of the file's numbers; its words must not move.
+DERIVED_FRACTION = 0.1
+#: Provenance parameters that say a result ran Monte Carlo trials of its own.
+MCE_SIZE_KEYS = ("n_trials", "mce_trials")
 #: Significance level of the distribution test of chaotic costs.
 KS_ALPHA = 1e-3
 #: Allowed change of the number of chaotic trials per controller: ``max(a, b·n)``.
 CHAOTIC_COUNT_SLACK = (5, 0.5)
 #: A number in a text: not the digit of a name such as ``C3`` or ``x0.5``.
 NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?(?!\w)")
+
+
+def bound_of(name: str, derived: Mapping[str, str], flagged: Mapping[str, int]
+             ) -> float | None:
+    """Tolerance mode: how far a number of ``name`` may move.  A table that holds flagged
+    trials keeps its other trials within the chaos test's own threshold
+    (:data:`wmrcore.mce.chaos.THRESHOLD`: a trial a 1e-12 m nudge moved by less is not
+    chaotic); a file computed from chaotic trials within :data:`DERIVED_BOUND`; any other
+    file within :data:`RTOL` (None)."""
+    if flagged.get(name):
+        from ..mce.chaos import THRESHOLD
+
+        return THRESHOLD
+    return DERIVED_BOUND if name in derived else None
+
+
+def derived_from_chaos(records: Mapping[str, Mapping[str, Any]],
+                       flagged: Mapping[str, int]) -> dict[str, str]:
+    """The result files derived from chaotic trials, with the reason, found from what each
+    was computed from.
+
+    A file is derived from chaotic trials when it holds MCE trials flagged chaotic
+    (``flagged``: file name → number of flagged trials), when its provenance parameters
+    show that it ran Monte Carlo trials of its own (a key of :data:`MCE_SIZE_KEYS`: trials
+    on a plant with rate limits may sit in a limit cycle), or when one of its provenance
+    ``inputs`` is derived (followed to a fixed point).  No list of files is kept: a new
+    result is flagged by its own record.
+
+    Parameters
+    ----------
+    records : mapping
+        File name → its provenance record (``parameters``, ``inputs``).
+    flagged : mapping
+        MCE table name → its number of chaotic trials.
+
+    Returns
+    -------
+    dict
+        File name → reason (a phrase).
+    """
+    out = {n: f"holds {k} chaotic MCE trials" for n, k in flagged.items() if k}
+    for name, rec in records.items():
+        params = rec.get("parameters") or {}
+        if name not in out and any(k in params for k in MCE_SIZE_KEYS):
+            out[name] = "computed from Monte Carlo trials of its own"
+    changed = True
+    while changed:
+        changed = False
+        for name, rec in records.items():
+            if name in out:
+                continue
+            src = next((i.get("name") for i in rec.get("inputs") or []
+                        if i.get("name") in out), None)
+            if src:
+                out[name] = f"computed from {src}"
+                changed = True
+    return out
 
 
 @dataclass
@@ -65,6 +120,8 @@ class FileReport:
     chaotic: int = 0
     worst: float = 0.0
     problems: list[str] = field(default_factory=list)
+    #: compared bit for bit (both sides at the numeric pin)
+    exact: bool = False
 
     @property
     def ok(self) -> bool:
@@ -102,10 +159,17 @@ def _as_number(text: str) -> float | None:
         return None
 
 
-def compare_text(rep: FileReport, where: str, a: str, b: str, bound: float | None = None
-                 ) -> None:
-    """Strings: the words identical; numbers in them within one unit of the last digit."""
+def compare_text(rep: FileReport, where: str, a: str, b: str, bound: float | None = None,
+                 *, exact: bool = False) -> None:
+    """Strings: the words identical; numbers in them within one unit of the last digit
+    (``exact``: the strings identical)."""
     if a == b:
+        rep.compared += len(NUMBER.findall(a))
+        rep.identical += len(NUMBER.findall(a))
+        return
+    if exact and NUMBER.split(a) == NUMBER.split(b):
+        rep.problem(f"{where}: the numbers differ: {a[:120]!r} in the reference, "
+                    f"{b[:120]!r} in the run")
         return
     wa, wb = NUMBER.split(a), NUMBER.split(b)
     na, nb = NUMBER.findall(a), NUMBER.findall(b)
@@ -141,26 +205,27 @@ def compare_text(rep: FileReport, where: str, a: str, b: str, bound: float | Non
             rep.problem(f"{where}: printed {x} in the reference, {y} in the run")
 
 
-def _walk(rep: FileReport, where: str, a: Any, b: Any, bound: float | None) -> None:
+def _walk(rep: FileReport, where: str, a: Any, b: Any, bound: float | None,
+          exact: bool = False) -> None:
     if isinstance(a, dict) and isinstance(b, dict):
         if set(a) != set(b):
             rep.problem(f"{where}: keys differ ({sorted(set(a) ^ set(b))[:5]})")
             return
         for k in sorted(a):
-            _walk(rep, f"{where}.{k}", a[k], b[k], bound)
+            _walk(rep, f"{where}.{k}", a[k], b[k], bound, exact)
     elif isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             rep.problem(f"{where}: {len(a)} entries in the reference, {len(b)} in the run")
             return
         for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            _walk(rep, f"{where}[{i}]", x, y, bound)
+            _walk(rep, f"{where}[{i}]", x, y, bound, exact)
     elif isinstance(a, bool) or isinstance(b, bool) or a is None or b is None:
         if a != b:
             rep.problem(f"{where}: {a!r} in the reference, {b!r} in the run")
     elif isinstance(a, (int, float)) and isinstance(b, (int, float)):
-        rep.number(where, float(a), float(b), bound=bound)
+        rep.number(where, float(a), float(b), bound=bound, exact=exact)
     elif isinstance(a, str) and isinstance(b, str):
-        compare_text(rep, where, a, b, bound)
+        compare_text(rep, where, a, b, bound, exact=exact)
     else:
         rep.problem(f"{where}: {type(a).__name__} in the reference, {type(b).__name__} "
                     "in the run")
@@ -200,19 +265,36 @@ def _chaotic_costs(rep: FileReport, ref: dict[str, list[float]],
                             f"differently (Kolmogorov-Smirnov p = {p:.1e})")
 
 
-def compare_files(ref: Path, run: Path, name: str | None = None) -> FileReport:
+def compare_files(ref: Path, run: Path, name: str | None = None, *, exact: bool = False,
+                  bound: float | None = None) -> FileReport:
     """Compare one result file of the reference with the run's (CSV or JSON).
 
-    For an MCE table ``mce_<name>.csv`` the trials flagged in ``mce_<name>_chaos.csv``
-    (beside either file) have their cost compared only statistically; for a flags file
-    the number of chaotic trials per controller may move by :data:`CHAOTIC_COUNT_SLACK`.
+    Parameters
+    ----------
+    ref, run : pathlib.Path
+    name : str, optional
+        The file's name in the report (default ``ref.name``).
+    exact : bool
+        Bit for bit: every number, word and trial identical (both sides computed at the
+        numeric pin).
+    bound : float, optional
+        Tolerance mode, a file derived from chaotic trials (:func:`derived_from_chaos`,
+        :func:`bound_of`): its numbers may move by ``bound`` (relative) in at most
+        :data:`DERIVED_FRACTION` of them.
+
+    Notes
+    -----
+    In tolerance mode, for an MCE table ``mce_<name>.csv`` the trials flagged in
+    ``mce_<name>_chaos.csv`` (beside either file) have their cost compared only
+    statistically; for a flags file the number of chaotic trials per controller may move
+    by :data:`CHAOTIC_COUNT_SLACK`.
     """
     name = name or ref.name
-    rep = FileReport(name)
-    bound, fraction, _ = BOUNDS.get(name, (None, 0.0, ""))
+    rep = FileReport(name, exact=exact)
+    bound = None if exact else bound
     if ref.suffix == ".json":
-        _walk(rep, name, store.read_json(ref), store.read_json(run), bound)
-        _cap(rep, fraction)
+        _walk(rep, name, store.read_json(ref), store.read_json(run), bound, exact)
+        _cap(rep, DERIVED_FRACTION if bound else 0.0)
         return rep
     a, b = read_csv(ref), read_csv(run)
     if not a or not b or a[0] != b[0] or len(a) != len(b):
@@ -221,8 +303,8 @@ def compare_files(ref: Path, run: Path, name: str | None = None) -> FileReport:
     header = a[0]
     flags_name = _chaos_file(name)
     chaotic = (_flags(ref.with_name(flags_name), run.with_name(flags_name))
-               if flags_name and "cost" in header else set())
-    if name.endswith("_chaos.csv"):
+               if flags_name and "cost" in header and not exact else set())
+    if name.endswith("_chaos.csv") and not exact:
         _compare_flags(rep, a, b)
         return rep
     icost = header.index("cost") if chaotic else -1
@@ -241,10 +323,10 @@ def compare_files(ref: Path, run: Path, name: str | None = None) -> FileReport:
                 continue
             fx, fy = _as_number(x), _as_number(y)
             if fx is not None and fy is not None:
-                rep.number(where, fx, fy, bound=bound)
+                rep.number(where, fx, fy, bound=bound, exact=exact)
             else:
-                compare_text(rep, where, x, y, bound)
-    _cap(rep, fraction)
+                compare_text(rep, where, x, y, bound, exact=exact)
+    _cap(rep, DERIVED_FRACTION if bound else 0.0)
     if chaotic:
         _chaotic_costs(rep, ref_chaos, run_chaos)
     return rep

@@ -203,4 +203,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
+    from .. import numerics
+
+    numerics.ensure()       # the full runs' numbers at the numeric pin, however started
     sys.exit(main())

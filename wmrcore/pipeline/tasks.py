@@ -36,7 +36,7 @@ from typing import Any
 
 import yaml
 
-from .. import paths, store
+from .. import numerics, paths, store
 from .present import present_json
 from .registry import Registry
 
@@ -414,7 +414,9 @@ def run_pipeline(registry: Registry, selected: Sequence[str], run: Run, *, jobs:
 # ------------------------------------------------------------------ execution
 
 def _kernel_env(run: Run) -> dict[str, str]:
-    env = dict(os.environ)
+    """The kernel's environment: this process's, at the numeric pin
+    (:func:`wmrcore.numerics.environ`), with the run's output folder."""
+    env = numerics.environ()
     env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
     env["MPLBACKEND"] = "Agg"
     env["WMR_NO_PROGRESS"] = "1"
@@ -430,8 +432,9 @@ def papermill_executor(name: str, run: Run, params: Mapping[str, Any]
                        ) -> tuple[bool, float, str]:
     """Execute one notebook through papermill in a subprocess.
 
-    Kernel ``python3`` of the running environment, working directory the notebooks
-    folder, ``WMR_OUTPUT_DIR`` set for a rerun; the executed copy is written atomically
+    Kernel ``python3`` of the running environment at the numeric pin
+    (:mod:`wmrcore.numerics`), working directory the notebooks folder, ``WMR_OUTPUT_DIR``
+    set for a rerun; the executed copy is written atomically
     (an interrupted run never leaves half of one).
 
     Returns
