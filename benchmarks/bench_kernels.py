@@ -1,4 +1,4 @@
-"""Which CPU-dependent kernel changes the results, and what pinning it would cost (issue 21).
+"""Which CPU-dependent kernel changes the results, and what the numeric pin costs.
 
 numpy dispatches SIMD kernels (``sin``, ``cos``, ``exp``, reductions) by the CPU's
 features, OpenBLAS its matrix kernel.  This script runs one small deterministic workload
@@ -6,18 +6,21 @@ under each setting this machine can emulate, each in a fresh process (the variab
 be set before numpy is imported):
 
 * ``native`` — what the machine picks by itself;
+* ``the numeric pin`` — :func:`wmrcore.numerics.environ` (numpy at ``X86_V3``, OpenBLAS
+  ``Haswell``): what every result of ``data/results`` is computed with;
 * ``NPY_DISABLE_CPU_FEATURES=<targets>`` — numpy dispatch turned down (e.g. to the
   wheel's baseline, as on a CPU without AVX2/AVX-512);
 * ``OPENBLAS_CORETYPE=<kernel>`` — OpenBLAS pinned (Prescott: SSE3 only; Haswell: AVX2;
   Zen; SkylakeX: AVX-512, which falls back where the CPU lacks it).
 
-The workload: the MCE on the MobileSim-like plant (C1 and C3 trials, seed 1, the
-fig02-05 settings; C3 holds chaotic trials), an experiment ensemble (C3 on the Pioneer
-model with odometry and EKF, ``--members`` noise seeds) and a plain BLAS product
-``w @ M``.  Printed per setting: numpy's dispatched targets, the BLAS kernel, the time of
-the workload, and how many numbers differ from the native run (and the worst relative
-difference), for the MCE costs, the experiment costs and the product, plus the MCE costs
-against the committed reference ``data/results/mce_paper.csv`` (the machine that made it).
+The workload: the MCE on the MobileSim-like plant (C1, C3 and C4 trials, seed 1, the
+fig02-05 settings; C3 holds chaotic trials, C4's saturation uses ``tanh``), an experiment
+ensemble (C3 on the Pioneer model with odometry and EKF, ``--members`` noise seeds), a
+least-squares line fit (``numpy.polyfit``, LAPACK) and a plain BLAS product ``w @ M``.
+Printed per setting: numpy's dispatched targets, the BLAS kernel, the time of the
+workload, how many MCE costs differ from the committed reference
+``data/results/mce_paper.csv`` (made at the pin's loops), and how many of the other
+numbers differ from the pin's.
 
 Run: ``.venv/bin/python benchmarks/bench_kernels.py [--trials 1000] [--members 10]``.
 Timings are only meaningful on an otherwise idle machine.
@@ -39,6 +42,8 @@ ROOT = Path(__file__).resolve().parents[1]
 #: (label, environment) of each setting tried.
 VARIANTS: tuple[tuple[str, dict[str, str]], ...] = (
     ("native", {}),
+    ("the numeric pin", {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR",
+                         "OPENBLAS_CORETYPE": "Haswell"}),
     ("numpy AVX-512 off (as an AVX2 CPU)", {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL "
                                             "AVX512_SPR"}),
     ("numpy dispatch off (baseline only)", {"NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 "
@@ -47,9 +52,11 @@ VARIANTS: tuple[tuple[str, dict[str, str]], ...] = (
     ("OPENBLAS_CORETYPE=Haswell", {"OPENBLAS_CORETYPE": "Haswell"}),
     ("OPENBLAS_CORETYPE=Zen", {"OPENBLAS_CORETYPE": "Zen"}),
     ("OPENBLAS_CORETYPE=SkylakeX", {"OPENBLAS_CORETYPE": "SkylakeX"}),
-    ("dispatch off + Prescott", {"NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL "
-                                 "AVX512_SPR", "OPENBLAS_CORETYPE": "Prescott"}),
+    ("dispatch off + Haswell", {"NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL "
+                                "AVX512_SPR", "OPENBLAS_CORETYPE": "Haswell"}),
 )
+#: the MCE's controllers in the workload
+MCE_CONTROLLERS = ("C1", "C3", "C4")
 
 
 def worker(out: Path, trials: int, members: int) -> None:
@@ -60,7 +67,7 @@ def worker(out: Path, trials: int, members: int) -> None:
 
     t0 = time.perf_counter()
     mce_costs = {}
-    for c in ("C1", "C3"):
+    for c in MCE_CONTROLLERS:
         res = mce.run([c], n_trials=trials, seed=1, plant="mobilesim", T=0.1, tf=60.0,
                       x0=[0.0, 0.0, 0.0], progress=False)
         mce_costs[c] = res.costs[c]
@@ -74,7 +81,9 @@ def worker(out: Path, trials: int, members: int) -> None:
     rng = np.random.default_rng(0)
     w, m = rng.standard_normal((400, 64)), rng.standard_normal((64, 64))
     prod = (w @ m).ravel()
-    np.savez(out, C1=mce_costs["C1"], C3=mce_costs["C3"], exp=exp_costs, blas=prod)
+    t = np.linspace(0.0, 60.0, 601)
+    fit = np.polyfit(t, np.sin(0.3 * t) + 1e-3 * t, 1)
+    np.savez(out, **mce_costs, exp=exp_costs, blas=prod, fit=fit)
     out.with_suffix(".json").write_text(json.dumps({
         "t_mce": t_mce, "t_exp": t_exp, "machine": machine.describe()}))
 
@@ -96,7 +105,7 @@ def _reference_mce(trials: int) -> dict:
 
     _, rows = store.read_table(ROOT / "data" / "results" / "mce_paper.csv")
     out = {}
-    for c in ("C1", "C3"):
+    for c in MCE_CONTROLLERS:
         costs = [float(r[-1]) for r in rows if r[0] == c]
         out[c] = np.array(costs[:trials]) if len(costs) >= trials else None
     return out
@@ -131,34 +140,36 @@ def main(argv: list[str] | None = None) -> int:
             info = json.loads(target.with_suffix(".json").read_text())
             results[label] = (data, info)
             print(f"  {label}: {info['t_mce'] + info['t_exp']:.1f} s", file=sys.stderr)
-    if "native" not in results:
+    if "the numeric pin" not in results or "native" not in results:
         return 1
-    nat, nat_info = results["native"]
-    t_nat = nat_info["t_mce"] + nat_info["t_exp"]
-    print(f"workload: MCE C1 + C3 x {a.trials} trials (mobilesim, seed 1), C3 experiment "
-          f"ensemble of {a.members} (pioneer, odometry + EKF), w @ M (400x64 @ 64x64)")
-    print("| setting | numpy dispatched | BLAS kernel | time vs native | MCE C1 differ "
-          "(worst rel.) | MCE C3 differ (worst rel.) | experiment differ (worst rel.) | "
-          "w @ M differ | C3 vs reference file differ |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    pin, _ = results["the numeric pin"]
+    t_nat = sum(results["native"][1][k] for k in ("t_mce", "t_exp"))
+    print(f"workload: MCE {' + '.join(MCE_CONTROLLERS)} x {a.trials} trials (mobilesim, "
+          f"seed 1), C3 experiment ensemble of {a.members} (pioneer, odometry + EKF), "
+          "numpy.polyfit of 601 points, w @ M (400x64 @ 64x64)")
+    print("| setting | numpy dispatched | BLAS kernel | time vs native | "
+          + " | ".join(f"MCE {c} costs unlike the reference" for c in MCE_CONTROLLERS)
+          + " | experiment costs unlike the pin | polyfit unlike the pin | w @ M unlike the "
+          "pin |")
+    print("|---" * (7 + len(MCE_CONTROLLERS)) + "|")
     for label, (d, info) in results.items():
         m = info["machine"]
-        blas = ", ".join(str(b.get("architecture")) for b in m["blas"]) or "-"
+        blas = ", ".join(sorted({str(b.get("architecture")) for b in m["blas"]})) or "-"
         disp = " ".join(m["numpy_simd"]["dispatched"]) or "none (baseline " + \
             " ".join(m["numpy_simd"]["baseline"]) + ")"
         t = info["t_mce"] + info["t_exp"]
         cells = []
-        for key in ("C1", "C3", "exp"):
-            n, worst = _diff(nat[key], d[key])
-            cells.append(f"{n} / {d[key].size} ({worst:.1e})")
-        nb, _ = _diff(nat["blas"], d["blas"])
-        if ref["C3"] is not None:
-            nr, wr = _diff(ref["C3"], d["C3"])
-            vs_ref = f"{nr} / {d['C3'].size} ({wr:.1e})"
-        else:
-            vs_ref = "-"
+        for c in MCE_CONTROLLERS:
+            if ref[c] is None:
+                cells.append("-")
+                continue
+            n, worst = _diff(ref[c], d[c])
+            cells.append(f"{n} / {d[c].size}" + (f" ({worst:.1e})" if n else ""))
+        for key in ("exp", "fit", "blas"):
+            n, worst = _diff(pin[key], d[key])
+            cells.append(f"{n} / {d[key].size}" + (f" ({worst:.1e})" if n else ""))
         print(f"| {label} | {disp} | {blas} | {100 * (t / t_nat - 1):+.0f} % | "
-              + " | ".join(cells) + f" | {nb} / {d['blas'].size} | {vs_ref} |")
+              + " | ".join(cells) + " |")
     return 0
 
 
