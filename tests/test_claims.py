@@ -83,7 +83,7 @@ def test_sample_size_theorem1():
 
 def test_v1_is_a_frozen_dated_record_of_its_committed_verdicts():
     reg = claims.load_claims()
-    rec = claims.v1_record(reg)
+    rec = claims.frozen_record("v1", reg)
     assert rec["frozen"] == "2026-12-18" and "2026-12-16" in rec["computed"]
     vs = claims.v1_verdicts(reg)
     assert [v.id for v in vs] == [c["id"] for c in reg["claims"]]
@@ -96,7 +96,33 @@ def test_v1_is_a_frozen_dated_record_of_its_committed_verdicts():
     assert sum(v == "not reproduced" for v in by.values()) == 9
 
 
-def test_v1_record_is_checked():
+def test_v2_is_a_frozen_dated_record_and_renders():
+    """v2 is no longer evaluated: its verdicts and its sensitivity are the record of the
+    last run that computed them (claims_v2.json at e138261), and they render."""
+    from wmrcore.claims import page
+
+    reg = claims.load_claims()
+    rec = claims.frozen_record("v2", reg)
+    assert rec["frozen"] == "2026-12-21" and "e138261" in rec["computed"]
+    vs = claims.v2_verdicts(reg)
+    assert [v.id for v in vs] == [c["id"] for c in reg["criteria_v2"]["claims"]]
+    by = {v.id: str(v.verdict) for v in vs}
+    # the v2 verdicts as last computed: 2 reproduced, 2 partly, 12 not, 2 ties
+    assert [sum(w == k for w in by.values()) for k in (
+        "reproduced", "partly", "not reproduced", "indistinguishable here")] == [2, 2, 12, 2]
+    assert by["mce_ordering"] == by["improvement_20"] == "indistinguishable here"
+    assert by["curvature_c4_vs_c3"] == "partly"
+    assert all(v.evidence is None and v.reason for v in vs)
+    sens = claims.v2_sensitivity(reg)
+    table = page.sensitivity_markdown(sens, vs, "v2, frozen record")
+    assert table.count("\n|") >= len(vs) + 1 and "criteria v2, frozen record" in table
+    crit = page.criteria_version_markdown(reg["criteria_v2"])
+    assert "**Tie rule**" in crit and reg["criteria_v2"]["tie_rule"]["text"] in crit
+    with pytest.raises(ValueError, match="frozen records"):
+        claims.load_version("v2")
+
+
+def test_frozen_records_are_checked():
     reg = claims.load_claims()
     bad = {**reg, "v1_record": {**reg["v1_record"], "verdicts": [
         {**reg["v1_record"]["verdicts"][0], "verdict": "indistinguishable here"}]}}
@@ -104,15 +130,28 @@ def test_v1_record_is_checked():
         claims.v1_verdicts(bad)
     with pytest.raises(ValueError, match="v1_record"):
         claims.v1_verdicts({k: v for k, v in reg.items() if k != "v1_record"})
+    bad2 = {**reg, "v2_record": {**reg["v2_record"], "verdicts": [
+        {**reg["v2_record"]["verdicts"][0], "id": "no_such_claim"}]}}
+    with pytest.raises(ValueError, match="names no v2 claim"):
+        claims.v2_verdicts(bad2)
+    with pytest.raises(ValueError, match="frozen version"):
+        claims.frozen_verdicts("v3")
 
 
 def test_missing_input_raises_naming_the_file_or_is_pending(tmp_path):
     v3 = claims.load_version("v3")
-    with pytest.raises(ValueError, match="mce_best.json"):
+    with pytest.raises(claims.MissingInput, match="mce_best.json") as exc:
         v3.evaluate(tmp_path)
+    assert exc.value.names == ("mce_best.json",)
     vs = {v.id: v for v in v3.evaluate(tmp_path, on_missing="pending")}
     assert vs["curvature_c5_worst"].verdict == "pending"
-    assert "experiment_costs_curvature.csv" in vs["curvature_c5_worst"].reason
+    assert vs["curvature_c5_worst"].reason == (
+        "input file experiment_costs_curvature.csv of the verdict is missing")
+    assert str(tmp_path) not in vs["curvature_c5_worst"].reason   # no machine path
+    # a malformed file is an error, not pending
+    store.write_result_json(tmp_path / "mce_best.json", {"C1": {"cost": 1.0}}, {}, 0)
+    with pytest.raises(ValueError, match="lacks controller"):
+        v3.evaluate(tmp_path, on_missing="pending")
     assert vs["sample_size"].verdict == "not reproduced"     # needs no input
     with pytest.raises(ValueError, match="on_missing"):
         v3.evaluate(tmp_path, on_missing="ignore")
@@ -127,11 +166,12 @@ def test_untrusted_input_is_refused_and_several_folders_first_wins(tmp_path):
     _write(b, "convergence_exponential.json", {"runs": good})
     _write(a, "convergence_exponential.json", {"runs": [{**good[0], "r2": 0.5}]})
     crit = claims.load_version("v3").by_id("exponential_convergence")
-    assert crit.evaluate([b], None).verdict == "reproduced"
-    assert crit.evaluate([a, b], None).verdict == "partly"   # a's file: not log-linear
+    rule = claims.live_rule()
+    assert crit.evaluate([b], rule).verdict == "reproduced"
+    assert crit.evaluate([a, b], rule).verdict == "partly"   # a's file: not log-linear
     (a / "convergence_exponential.json.provenance.json").unlink()
     with pytest.raises(ValueError, match="provenance"):
-        crit.evaluate([a, b], None)
+        crit.evaluate([a, b], rule)
 
 
 def test_rendering():
@@ -158,26 +198,46 @@ def test_comparison_rows_rank_ratio_and_whether_c3_stays_lowest():
     curv = {c: {"1.5": e, "sum": e} for c, e in _entries(C1=3.0, C3=1.0, C4=0.9,
                                                          Mine=2.0).items()}
     rows = claims.controller_comparison("Mine", mce={"C1": 2.5, "C3": 2.0, "Mine": 2.2},
-                                        sinusoid=sin, curvature=curv)
+                                        sinusoid=sin, curvature=curv,
+                                        durations={"mce": 60.0})
     mce_row, s, c = rows
-    assert (mce_row["rank"], mce_row["n"], mce_row["claim_survives"]) == (2, 3, True)
-    assert mce_row["ratio_to_C3"] == pytest.approx(1.1)
+    assert (mce_row["rank"], mce_row["n"], mce_row["claim_survives"]) == (2, 3, "reproduced")
+    assert mce_row["ratio_to_C3"] == pytest.approx(1.1) and mce_row["floor"]
     # cost_mean by default (2 x cost here): the ratio is unchanged, the costs are doubled
     assert (s["cost"], s["cost_C3"], s["rank"], s["n"]) == (1.0, 2.0, 1, 7)
-    assert s["beats_C3"] and s["claim_holds_without"] and not s["claim_survives"]
+    assert s["vs_C3"] == "lower" and not s["floor"]
+    assert (s["claim_holds_without"], s["claim_survives"]) == ("reproduced", "not reproduced")
     assert s["best_interpolation"] == ["C3", 2.0] and s["best_comparison"] == ["C4", 8.0]
-    # curvature: C4 below C3, so the claim fails whatever the guest does
-    assert (c["rank"], c["claim_survives"], c["beats_C3"]) == (3, False, False)
-    assert not c["claim_holds_without"]
+    # curvature: C4 10 % below C3, so the claim fails whatever the guest does
+    assert (c["rank"], c["claim_survives"], c["vs_C3"]) == (3, "not reproduced", "higher")
+    assert c["claim_holds_without"] == "not reproduced"
     assert c["best_comparison"] == ["C4", 1.8]
     md = claims.comparison_markdown(rows, "Mine")
-    assert md.count("\n") == 5 and "1 of 7" in md and "does not hold" in md
+    assert md.count("\n") == 5 and "1 of 7" in md and "not reproduced" in md
+
+
+def test_comparison_judges_c3_lowest_by_the_interval_rule():
+    """Costs 0.5 % apart are equal under the margin of 1 %: 'C3 lowest' is refuted, not
+    held up by a ranking of the means; 2 % apart it holds.  With the integration time
+    the 1 mm floor enters the margin: at a cost of 0.01 over 60 s it is the larger part."""
+    near = {"C1": 1.005, "C3": 1.0, "Mine": 1.5}
+    (row,) = claims.controller_comparison("Mine", sinusoid=near)
+    assert row["claim_holds_without"] == "not reproduced" and row["rank"] == 3
+    (row,) = claims.controller_comparison("Mine", sinusoid={**near, "C1": 1.02})
+    assert row["claim_holds_without"] == row["claim_survives"] == "reproduced"
+    small = {"C1": 0.0103, "C3": 0.01, "Mine": 0.02}          # 3 % apart, RMS 0.3 mm
+    (row,) = claims.controller_comparison("Mine", sinusoid=small)
+    assert row["claim_holds_without"] == "reproduced"
+    (row,) = claims.controller_comparison("Mine", sinusoid=small,
+                                          durations={"sinusoid": 60.0})
+    assert row["claim_holds_without"] == "not reproduced"     # below the 1 mm floor
 
 
 def test_comparison_falls_back_to_cost_without_odometry_and_refuses_gaps():
     plain = {"C3": {"cost": 1.0}, "Mine": {"cost": 1.5}}
     (row,) = claims.controller_comparison("Mine", sinusoid=plain)
     assert row["ratio_to_C3"] == pytest.approx(1.5) and row["best_comparison"] is None
+    assert row["claim_holds_without"] is None and row["claim_survives"] == "reproduced"
     with pytest.raises(ValueError, match="at least one"):
         claims.controller_comparison("Mine")
     with pytest.raises(ValueError, match="'Mine'"):

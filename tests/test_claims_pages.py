@@ -1,11 +1,11 @@
 """Every page that prints a claim's verdict prints the same word: the engine's current one.
 
-Read: the committed ``data/results/claims.json`` (the current verdicts and their
-machine-readable records), every generated snippet (``book/generated/*.md`` where a run
-has made them, and the snippets rendered here from the reference results), the claims
-notebook's printed summary, and the built HTML pages where the book has been built.  A
-"Verdict" column of a table and a claim block's title carry the current word; the v2 and
-v1 history columns are exempt.
+Read: the committed ``data/results/claims.json`` (the current verdicts, their typed
+evidence and their machine-readable records), every generated snippet
+(``book/generated/*.md`` where a run has made them, and the snippets rendered here from
+the reference results), the claims notebook's printed summary, and the built HTML pages
+where the book has been built.  A "Verdict" column of a table and a claim block's title
+carry the current word; the frozen v2 and v1 columns are exempt.
 """
 
 from __future__ import annotations
@@ -64,13 +64,13 @@ def verdict_mentions(text: str) -> list[tuple[str, str]]:
 @pytest.fixture(scope="module")
 def rendered() -> dict[str, str]:
     out = paths.outputs(None)
-    v1 = claims.v1_verdicts()
-    v2 = versions.load_version("v2").evaluate(out, history={"v1": v1})
+    v1, v2 = claims.v1_verdicts(), claims.v2_verdicts()
     v3 = versions.load_version("v3")
     cur = v3.evaluate(out, history={"v1": v1, "v2": v2})
     return {"verdict_summary.md": page.summary_markdown(cur),
             "claims_compact.md": page.compact_table_markdown(cur),
             "claims_moves.md": page.moves_markdown(cur, v2),
+            "claims_erratum.md": page.erratum_markdown(v3.section, cur),
             "claims_details.md": page.details_markdown(cur, v3.section, v2, v1),
             "verdict_counts.md": page.counts_markdown(cur, v2, v1)}
 
@@ -82,6 +82,8 @@ def test_the_engine_reproduces_the_committed_verdicts(rendered):
     for v in CURRENT:
         assert v["record"]["verdict"] == v["verdict"] and v["record"]["id"] == v["id"]
         assert Outcome(v["verdict"]) in page.VERDICTS_V3
+        typed = claims.Verdict.from_dict(v)        # the committed file reads back typed
+        assert typed.evidence.outcome == v["verdict"] and typed.sentence() == v["sentence"]
 
 
 def test_rendered_pages_agree(rendered):
@@ -113,7 +115,7 @@ def test_the_notebook_prints_the_current_verdicts():
     text = "".join("".join(o.get("text", "")) for c in nb["cells"] if c["cell_type"] == "code"
                    for o in c.get("outputs", []))
     by_id = {v["id"]: v["verdict"] for v in CURRENT}
-    printed = dict(re.findall(r"^(\w+): (.+?) \(v2: ", text, re.M))
+    printed = dict(re.findall(r"^(\w+): (.+?) \(v2, frozen: ", text, re.M))
     assert printed == by_id
 
 
@@ -132,21 +134,22 @@ def test_one_run_mce_ordering_is_judged_by_the_engine():
     """The MCE chapter's sentence on C3 < C2 < C1 comes from the interval rule: a ranking
     is labelled descriptive, the verdict is the engine's (by hand: the point differences
     of the minima against the margin)."""
-    from wmrcore import mce, paired
+    from wmrcore import mce
+    from wmrcore.outcome import IntervalRule
 
     res = mce.run(n_trials=6, seed=3, plant="kinematic", tf=5.0)
     o = mce.minima_ordering(res)
-    rule = paired.IntervalRule()
+    rule = IntervalRule()
     want = []
     for a, b in (("C3", "C2"), ("C2", "C1")):
         d = res.min_cost(a) - res.min_cost(b)
         m = rule.margin(res.min_cost(b), 5.0)
         want.append("equal" if abs(d) < m else "lower" if d < -m else "higher")
-    assert [str(c.outcome) for c in o["comparisons"]] == want
-    from wmrcore.outcome import Relation, combine
-    assert o["verdict"] == combine([Relation(w) for w in want], want=Relation.LOWER,
-                                   against=(Relation.HIGHER, Relation.EQUAL),
-                                   some=Outcome.UNDECIDED_HERE)
+    assert [str(c.relation) for c in o["comparisons"]] == want
+    # intersection–union by hand: both links lower — reproduced; else refuted (one value
+    # each: no interval, so never undecided)
+    by_hand = "reproduced" if want == ["lower", "lower"] else "not reproduced"
+    assert o["verdict"] == by_hand
     text = mce.findings_markdown(res, mce.paper_table1())
     assert "(descriptive, one run)" in text and f"— {o['verdict']} in this run" in text
 
@@ -160,7 +163,7 @@ def test_compact_table_has_the_physics_column_from_the_committed_study():
     text = page.compact_table_markdown(cur, (physics_report.COMPACT_HEADER, col))
     head, rows = next(iter(_tables(text)))
     k = head.index(physics_report.COMPACT_HEADER)
-    assert head[k - 1].startswith("Verdict") and head[-2:] == ["v2", "v1"]
+    assert head[k - 1].startswith("Verdict") and head[-2:] == ["v2 (frozen)", "v1 (frozen)"]
     nominal = res["cells"][0]["verdicts"]
     by_short = {v.short: v.id for v in cur}
     judged = 0

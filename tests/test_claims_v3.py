@@ -1,5 +1,5 @@
-"""Known answers of every criterion kind on hand-built result files (criteria v3, and the
-v2 kinds v3 replaced), and the two verdicts v2 misfiled as ties.
+"""Known answers of every criterion kind on hand-built result files (criteria v3 with its
+erratum v3.1), and the two verdicts v2 misfiled as ties.
 
 The hand-built cost tables are deterministic: member ``i`` of every controller shares a
 centred common term (the pairs), and the controller under test gets a fixed ±jitter, so
@@ -15,13 +15,12 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from wmrcore import paired, store
+from wmrcore import store
 from wmrcore.claims import versions
 from wmrcore.experiments.costs import CostRow, write_cost_table
-from wmrcore.outcome import Outcome, Relation
+from wmrcore.outcome import Comparison, Outcome, Relation
 
 V3 = versions.load_version("v3")
-V2 = versions.load_version("v2")
 RULE3 = V3.rule()
 CTRLS = ("C1", "C2", "C3", "C4", "C5", "C6")
 TF = 60.0
@@ -79,8 +78,7 @@ def test_lowest(tmp_path, c3, want):
     _write(tmp_path, "sinusoid", _rows("sinusoid", "all", {**BASE, "C3": c3}))
     v = _v3(tmp_path, "sinusoid_c3_lowest")
     assert v.verdict == want
-    assert len(v.comparisons) == 5 and all(isinstance(c, paired.Comparison)
-                                           for c in v.comparisons)
+    assert len(v.comparisons) == 5 and all(isinstance(c, Comparison) for c in v.comparisons)
     assert v.record["verdict"] == want and v.record["pair"][0] == "C3"
 
 
@@ -88,11 +86,11 @@ def test_lowest_undecided_interval_is_the_t_interval():
     """The undecided case above, by hand: t(0.975, 9) · sd / sqrt(10) of the jitter."""
     a = _members(1.98, True)
     b = _members(2.0, False)
-    c = paired.compare(a, b, duration=TF, rule=RULE3)
+    c = RULE3.compare(a, b, duration=TF)
     half = stats.t.ppf(0.975, N - 1) * np.std(JITTER, ddof=1) / np.sqrt(N)
     assert c.ci == pytest.approx((-0.02 - half, -0.02 + half), abs=1e-12)
     assert c.margin == pytest.approx(0.02, rel=1e-12)
-    assert c.outcome == Relation.UNDECIDED
+    assert c.relation == Relation.UNDECIDED
 
 
 @pytest.mark.parametrize("c5, want", [(2.4, Outcome.REPRODUCED), (1.6, Outcome.NOT_REPRODUCED),
@@ -117,8 +115,6 @@ def test_group_some_in_favour_is_undecided_not_partly(tmp_path):
     means = {**BASE, "C1": 1.5, "C2": 1.5, "C3": 1.9801}   # C3: 0.995 % below: a v2 tie
     _write(tmp_path, "sinusoid", _rows("sinusoid", "all", means))
     assert _v3(tmp_path, "sinusoid_group").verdict == Outcome.UNDECIDED_HERE
-    crit = V2.by_id("sinusoid_group")
-    assert crit.evaluate(tmp_path, V2.rule()).verdict == Outcome.PARTLY
 
 
 @pytest.mark.parametrize("chain, want", [
@@ -153,9 +149,11 @@ def test_steady_group_equal_on_one_circle_refutes(tmp_path):
     # 0.5 mm against the 1 mm margin: equal on R 3.5, decided on the others
     v = _v3(tmp_path, "curvature_steady_state")
     assert v.verdict == Outcome.NOT_REPRODUCED
-    per = v.values["per_case"]
-    assert [per[c]["believed"]["outcome"] for c in ("1.5", "2.5", "3.5")] == [
+    ev = v.evidence
+    assert ev.cases == ("1.5", "2.5", "3.5")
+    assert [rd[0].outcome for rd in ev.per_case] == [
         "reproduced", "reproduced", "not reproduced"]
+    assert ev.deciding.relation == Relation.EQUAL          # the circle that refutes it
 
 
 # ----------------------------------------------------------------------- sizes
@@ -174,18 +172,21 @@ def _ratio_rows(factors):
     return rows
 
 
-@pytest.mark.parametrize("factors, want", [
-    (np.full(N, 1.45), Outcome.REPRODUCED),                 # inside 1.45 ± 0.1
-    (np.full(N, 0.96), Outcome.NOT_REPRODUCED),             # disjoint (today's 0.96)
-    (1.55 + 0.05 * (-1.0) ** np.arange(N), Outcome.UNDECIDED_HERE),   # across 1.55
+@pytest.mark.parametrize("factors, want, direction", [
+    (np.full(N, 1.45), Outcome.REPRODUCED, "higher"),       # inside 1.45 ± 0.1
+    (np.full(N, 0.96), Outcome.NOT_REPRODUCED, "lower"),    # reversed (today's 0.96)
+    (np.full(N, 1.003), Outcome.NOT_REPRODUCED, "equal"),   # equal within the margin
+    (np.full(N, 2.5), Outcome.PARTLY, "higher"),            # erratum v3.1: as claimed,
+                                                            # the size disjoint
+    (1.55 + 0.05 * (-1.0) ** np.arange(N), Outcome.UNDECIDED_HERE, "higher"),  # across 1.55
 ])
-def test_ratio_band(tmp_path, factors, want):
+def test_ratio_band(tmp_path, factors, want, direction):
     _write(tmp_path, "curvature", _ratio_rows(factors))
     v = _v3(tmp_path, "curvature_c6_vs_c3")
     assert v.verdict == want
     assert v.record["effect"] == pytest.approx(np.mean(factors))
     assert v.record["band"] == [[pytest.approx(1.35), pytest.approx(1.55)]]
-    assert v.record["direction"] in ("above 1", "below 1")
+    assert v.record["direction"] == direction and v.record["pair"] == ["C6", "C3"]
 
 
 def _improvement_rows(exp, case, ratio):
@@ -203,7 +204,8 @@ def _improvement_rows(exp, case, ratio):
 
 @pytest.mark.parametrize("imp_sin, imp_circ, want", [
     (0.20, 0.0, Outcome.REPRODUCED),       # inside 15–25 % on one experiment: "up to"
-    (0.009, 0.0, Outcome.NOT_REPRODUCED),  # the misfiled v2 verdict: far outside the band
+    (0.009, 0.0, Outcome.PARTLY),          # 1.8 % lower cost: decided, the size far off
+    (0.0045, 0.0, Outcome.NOT_REPRODUCED),  # 0.9 % lower cost: equal within the margin
     (None, 0.0, Outcome.UNDECIDED_HERE),   # sinusoid's interval across the 15 % edge
 ])
 def test_improvement_band(tmp_path, imp_sin, imp_circ, want):
@@ -227,20 +229,11 @@ def test_improvement_misfiled_in_v2_as_a_tie(tmp_path):
     _write(tmp_path, "sinusoid", _improvement_rows("sinusoid", "all",
                                                    np.full(N, (1 - 0.0047) ** 2)))
     _write(tmp_path, "curvature", _improvement_rows("curvature", "sum", np.full(N, 1.0)))
-    assert V2.by_id("improvement_20").evaluate(tmp_path, V2.rule()).verdict == \
-        Outcome.INDISTINGUISHABLE_HERE
     v = _v3(tmp_path, "improvement_20")
     assert v.verdict == Outcome.NOT_REPRODUCED
-    assert v.values["per_experiment"]["sinusoid"]["rms_improvement"] == pytest.approx(0.0047)
-
-
-def test_v2_improvement_known_answers(tmp_path):
-    _write(tmp_path, "sinusoid", _improvement_rows("sinusoid", "all", np.full(N, 0.64)))
-    _write(tmp_path, "curvature", _improvement_rows("curvature", "sum", np.full(N, 1.0)))
-    v = V2.by_id("improvement_20").evaluate(tmp_path, V2.rule())
-    assert v.verdict == Outcome.REPRODUCED and v.values["improvement"] == pytest.approx(0.2)
-    _write(tmp_path, "sinusoid", _improvement_rows("sinusoid", "all", np.full(N, 0.81)))
-    assert V2.by_id("improvement_20").evaluate(tmp_path, V2.rule()).verdict == Outcome.PARTLY
+    sin = v.evidence.parts[0]
+    assert (sin.experiment, sin.a, sin.b) == ("sinusoid", "C1", "C4")
+    assert sin.value == pytest.approx(0.0047) and sin.direction.relation == Relation.EQUAL
 
 
 # ------------------------------------------------------------------------- MCE
@@ -274,11 +267,9 @@ def test_mce_ordering_misfiled_in_v2_as_a_tie(tmp_path):
     equal under v3 — the ordering is refuted; v2 filed it 'indistinguishable here'."""
     s = 2.31 + 0.001 * np.sin(np.arange(10))
     _seeds_csv(tmp_path, {"C3": s * 1.0005, "C2": s * 1.0002, "C1": s})
-    assert V2.by_id("mce_ordering").evaluate(tmp_path, V2.rule()).verdict == \
-        Outcome.INDISTINGUISHABLE_HERE
     v = _v3(tmp_path, "mce_ordering")
     assert v.verdict == Outcome.NOT_REPRODUCED
-    assert [c.outcome for c in v.comparisons] == [Relation.EQUAL, Relation.EQUAL]
+    assert [c.relation for c in v.comparisons] == [Relation.EQUAL, Relation.EQUAL]
 
 
 @pytest.mark.parametrize("f3, f2, want", [
@@ -287,7 +278,6 @@ def test_seed_ordering_known_answers(tmp_path, f3, f2, want):
     s = 2.31 + 0.01 * np.sin(np.arange(10))
     _seeds_csv(tmp_path, {"C3": s * f3, "C2": s * f2, "C1": s})
     assert _v3(tmp_path, "mce_ordering").verdict == want
-    assert V2.by_id("mce_ordering").evaluate(tmp_path, V2.rule()).verdict == want
 
 
 @pytest.mark.parametrize("n_under, want", [(95, Outcome.REPRODUCED), (60, Outcome.PARTLY),
@@ -348,10 +338,12 @@ def test_oscillation_and_section3_kinds(tmp_path):
 
 
 def test_every_kind_has_a_class_and_every_v3_claim_an_instance():
+    from wmrcore.claims.evidence import EVIDENCE
     from wmrcore.claims.kinds import KINDS
-    used = {c.kind for c in V3.criteria} | {c.kind for c in V2.criteria}
-    assert used <= set(KINDS)
+    assert {c.kind for c in V3.criteria} == set(KINDS) == set(EVIDENCE)
     assert all(type(c) is KINDS[c.kind] for c in V3.criteria)
-    assert [c.id for c in V3.criteria] == [c.id for c in V2.criteria]
-    text = json.dumps(V3.section["written"])
-    assert "REVISED AFTER THE V2 VERDICTS WERE SEEN" in text
+    reg = json.loads(json.dumps(V3.section))
+    assert "REVISED AFTER THE V2 VERDICTS WERE SEEN" in reg["written"]
+    (e,) = reg["errata"]
+    assert e["label"] == "REVISED AFTER RESULTS WERE SEEN" and e["declared"] == "2026-12-21"
+    assert set(e["applies_to"]) == {"ratio_band", "improvement_band"}

@@ -35,9 +35,9 @@ def _table(experiment, case, n=8, seed=1):
 
 def test_best_group_finds_the_equal_ones():
     b = fp.best_group(_table("sinusoid", "all"), "sinusoid", "all")
-    assert b.best == "C1" and set(b.equal) == {"C1", "C5", "C6"}
-    assert b.rel("C3") == pytest.approx(0.05)
-    assert str(b.comparisons["C3"].outcome) == "higher"
+    assert b.lowest == "C1" and set(b.equal) == {"C1", "C5", "C6"}
+    assert b.means["C3"] / b.means["C1"] - 1 == pytest.approx(0.05)
+    assert str(b.comparisons["C3"].relation) == "higher"
 
 
 def test_finding_numbers_come_from_the_tables():
@@ -62,32 +62,46 @@ def test_finding_prints_the_same_after_a_nudge_of_1e_6():
             == fp.finding_markdown(a, b, offset=0.15, t_ss=20.0))
 
 
-def test_claim_rows_link_their_blocks():
-    recs = [{"id": "sample_size", "short": "Theorem 1: N = 1,000", "verdict": "not reproduced",
-             "reason": "eq. 20 gives N = 656 for δ = 0.01; 1,000 needs δ ≈ 0.001",
-             "record": {"reason": "eq"}},
-            {"id": "c3_low", "short": "C3 | lowest", "verdict": "reproduced",
-             "reason": "x", "record": {"reason": "C3 vs C1: lower (13 mm; 100 % of 20 "
-                                                 "pairs); the interval is clear"}}]
-    md = fp.claims_markdown(recs)
+def _verdicts(tmp_path):
+    """Two typed verdicts of the engine on hand-built cost tables: C3 lowest on the
+    sinusoid (refuted: 5 % above C1), and eq. 20's sample size."""
+    from wmrcore.claims import versions
+    from wmrcore.experiments.costs import write_cost_table
+
+    v3 = versions.load_version("v3")
+    t = _table("sinusoid", "all")
+    rows = [*t.rows]
+    Row = CostRow
+    for c in CTRLS:
+        for m in t.members("sinusoid", "all", "mce"):
+            v = t.get("sinusoid", "all", "mce", c, m, "cost_believed")
+            rows.append(Row("sinusoid", "all", "mce", c, m, "cost_true", v))
+        rows.append(Row("sinusoid", "all", "mce", c, "noise_free", "cost_true",
+                        t.get("sinusoid", "all", "mce", c, "0", "cost_believed")))
+    write_cost_table(tmp_path / "experiment_costs_sinusoid.csv", rows, {}, None)
+    return [v3.by_id(i).evaluate(tmp_path, v3.rule()) for i in ("sinusoid_c3_lowest",
+                                                                 "sample_size")]
+
+
+def test_claim_rows_link_their_blocks(tmp_path):
+    low, n = _verdicts(tmp_path)
+    md = fp.claims_markdown([n, low])
     assert "[Theorem 1: N = 1,000](#claim-sample-size)" in md
-    assert "eq. 20 gives N = 656 for δ = 0.01; 1,000 needs δ ≈ 0.001" in md  # short: two clauses
-    assert "C3 vs C1: lower (13 mm; 100 % of 20 pairs)" in md and "clear" not in md
-    assert "C3 \\| lowest" in md                     # a pipe in a cell is escaped
-    assert "{doc}" in fp.claims_markdown(recs, anchors=False)
+    assert n.evidence.reason() in md and "N = 656 from eq. 20" in md
+    assert "C3 vs C1: C3 is 5.00 % higher than C1" in md            # the deciding pair
+    assert f"**{low.verdict}**" in md and low.verdict == "not reproduced"
+    assert "{doc}" in fp.claims_markdown([n], anchors=False)
+    from dataclasses import replace as _replace
+    piped = _replace(low, short="C3 | lowest")
+    assert "C3 \\| lowest" in fp.claims_markdown([piped])       # a pipe is escaped
 
 
-def test_forest_rows_by_section():
-    recs = [{"id": "a", "where": "Section 5.1, Fig. 8", "verdict": "not reproduced",
-             "record": {"effect": 0.1, "interval": [0.09, 0.11], "band": [[-0.01, 0.01]],
-                        "unit": "relative difference", "pair": ["C3", "C1"]}},
-            {"id": "b", "where": "Section 4.2", "verdict": "reproduced", "values": {
-                "comparisons": [{"a": "C3", "b": "C1", "diff": -0.5, "ci": [-0.6, -0.4],
-                                 "mean_b": 5.0}]}}]
-    (s,) = fp.forest_rows(recs, "sinusoid")
-    assert s.effect == pytest.approx(10.0)
-    (m,) = fp.forest_rows(recs, "mce")
-    assert m.effect == pytest.approx(-10.0) and m.interval == pytest.approx((-12.0, -8.0))
-    assert fp.forest_rows(recs, "curvature") == []
+def test_forest_rows_by_section(tmp_path):
+    low, n = _verdicts(tmp_path)
+    (s,) = fp.forest_rows([low, n], "sinusoid")
+    assert s.claim_id == "sinusoid_c3_lowest" and s.label == "C3 vs C1"
+    assert s.effect == pytest.approx(100 * low.evidence.deciding.rel)
+    assert s.effect == pytest.approx(5.0, rel=1e-9)       # C3's level is 1.05 × C1's
+    assert fp.forest_rows([low, n], "mce") == []        # sample size: Section 4.2, no effect
     with pytest.raises(ValueError, match="group must be"):
-        fp.forest_rows(recs, "nowhere")
+        fp.forest_rows([low], "nowhere")

@@ -1,6 +1,6 @@
 """wmrcore.maps.mce_grid: the MCE over start pose × plant against direct MCE runs, its
-tie-rule verdicts against an independent paired.compare, Table 1's reading at hand
-values, and bad input."""
+comparisons under the criteria's interval rule against an independent paired difference
+and the margin by hand, Table 1's reading at hand values, and bad input."""
 
 from __future__ import annotations
 
@@ -65,26 +65,28 @@ def test_verdicts_match_an_independent_paired_compare(tiny, direct):
                            duration=TF)
         v = cell.verdict("C3", "C1")
         assert v["ci"] is None and v["n_pairs"] == 1
-        assert (v["outcome"], v["diff"], v["rel"], v["rms_diff"]) == (
-            m.outcome, m.diff, m.rel, m.rms_diff)
+        assert (v["diff"], v["rel"], v["rms_diff"]) == (m.diff, m.rel, m.rms_diff)
         # all trials, paired (C1 and C3 draw the same gains)
         p = paired.compare(res.costs["C3"], res.costs["C1"], duration=TF)
         w = cell.verdict("C3", "C1", paired=True)
-        assert w["n_pairs"] == N and w["ci"] == list(p.ci) and w["outcome"] == p.outcome
-        # the tie rule by hand: relative >= 1 % and RMS difference >= 1 mm
+        assert w["n_pairs"] == N and w["ci"] == list(p.ci)
+        # the interval rule by hand: the margin is the larger of 1 % of C1's minimum and
+        # the cost that 1 mm of RMS error adds at it; one value each, so the point decides
         a, b = res.min_cost("C3"), res.min_cost("C1")
-        rms = math.sqrt(2 * a / TF) - math.sqrt(2 * b / TF)
-        decided = abs(a - b) / b >= 0.01 and abs(rms) >= 0.001
-        assert v["outcome"] == (("lower" if a < b else "higher") if decided
-                                else "indistinguishable")
+        rms_b = math.sqrt(2 * b / TF)
+        margin = max(0.01 * b, 0.5 * TF * ((rms_b + 1e-3) ** 2 - rms_b ** 2))
+        assert v["margin"] == pytest.approx(margin, rel=1e-12)
+        decided = abs(a - b) >= margin
+        assert v["relation"] == (("lower" if a < b else "higher") if decided else "equal")
         low = min(CTRLS, key=res.min_cost)
         assert cell.lowest == low
-        assert cell.lowest_verdict == ("yes" if decided else "tie")
-        assert cell.tied == ([] if decided else [c for c in CTRLS if c != low])
+        assert cell.lowest_verdict == ("reproduced" if decided else "not reproduced")
+        assert cell.lowest_decided == decided
+        assert cell.equal == ([] if decided else [c for c in CTRLS if c != low])
         assert cell.table1 is None                  # C2 not in the run
-        outcomes.add(v["outcome"])
+        outcomes.add(v["relation"])
     # from the origin the minima are decided; on the reference they differ by < 1 mm RMS
-    assert outcomes == {"higher", "indistinguishable"}
+    assert outcomes == {"higher", "equal"}
 
 
 def test_json_round_trip_and_rows(tiny):
@@ -124,16 +126,21 @@ def test_table1_reading_at_hand_values():
     v = _hand({"C1": 0.2, "C2": 0.1, "C3": 0.05})
     assert v["ratios"] == pytest.approx({"C1": 0.2 / 0.173, "C2": 0.1 / 0.124,
                                          "C3": 0.05 / 0.072})
-    assert v["all_reachable"] and v["ordering"] == "holds"
+    assert v["all_reachable"] and v["ordering"] == "reproduced"
     # factor 2 exactly at the edge counts, beyond it does not
     assert _hand({"C1": 2 * 0.173, "C2": 0.124, "C3": 0.072 / 2})["all_reachable"]
     assert not _hand({"C1": 2.01 * 0.173, "C2": 0.124, "C3": 0.072})["reachable"]["C1"]
-    # C3 0.5 % below C2: below the 1 % that counts
-    assert _hand({"C1": 0.2, "C2": 0.1, "C3": 0.0995})["ordering"] == "indistinguishable"
-    # small costs: 20 % apart but sqrt(2·1.2e-4/60) − sqrt(2·1e-4/60) = 0.17 mm < 1 mm
-    assert _hand({"C1": 1.44e-4, "C2": 1.2e-4, "C3": 1e-4})["ordering"] == "indistinguishable"
-    # decided the other way: fails
-    assert _hand({"C1": 0.1, "C2": 0.2, "C3": 0.05})["ordering"] == "fails"
+    # C3 0.5 % below C2: equal within the margin of 1 %, which refutes the ordering
+    v = _hand({"C1": 0.2, "C2": 0.1, "C3": 0.0995})
+    assert v["ordering"] == "not reproduced"
+    assert [c["relation"] for c in v["comparisons"]] == ["equal", "lower"]
+    # small costs: 20 % apart but sqrt(2·1.2e-4/60) − sqrt(2·1e-4/60) = 0.17 mm < 1 mm:
+    # the margin is the floor's cost, ½·60·((2 + 1)² − 2²) mm² = 1.5e-4 at C2's 1.2e-4
+    v = _hand({"C1": 1.44e-4, "C2": 1.2e-4, "C3": 1e-4})
+    assert v["ordering"] == "not reproduced"
+    assert v["comparisons"][0]["margin"] == pytest.approx(1.5e-4, rel=1e-9)
+    # decided the other way
+    assert _hand({"C1": 0.1, "C2": 0.2, "C3": 0.05})["ordering"] == "not reproduced"
     assert _hand({"C1": 0.2}) is None
 
 

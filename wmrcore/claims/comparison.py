@@ -1,11 +1,19 @@
-"""A user's controller beside C1–C6: where it stands against the paper's comparison claims."""
+"""A user's controller beside C1–C6: where it stands against the paper's comparison claims.
+
+Whether "C3 lowest" holds without and with the user's controller is judged by the
+criteria's interval rule (:class:`wmrcore.outcome.IntervalRule`, read through
+:meth:`~wmrcore.outcome.IntervalRule.lowest`) on one cost per controller — an ensemble
+mean or an MCE minimum, so one value each: the point difference against the margin.
+"""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from typing import Any
 
+from ..outcome import IntervalRule
 from ..paper import CONTROLLERS as ALL
 from ..reporting import cell as _cell
 from ..reporting import markdown_table
@@ -64,7 +72,9 @@ _COMPARISON_CLAIMS = (
 def controller_comparison(name: str, *, mce: Mapping[str, float] | None = None,
                           sinusoid: Mapping[str, Any] | None = None,
                           curvature: Mapping[str, Any] | None = None,
-                          cost_key: str = "cost_mean") -> list[dict[str, Any]]:
+                          cost_key: str = "cost_mean",
+                          durations: Mapping[str, float] | None = None,
+                          rule: IntervalRule | None = None) -> list[dict[str, Any]]:
     """Rows that set a controller of one's own against the paper's comparison claims.
 
     The claims table judges the paper's six controllers only (a further controller never
@@ -78,14 +88,22 @@ def controller_comparison(name: str, *, mce: Mapping[str, float] | None = None,
     mce : mapping controller → float, optional
         The MCE's minimum cost of each controller (``MCEResult.min_cost``).
     sinusoid : mapping controller → cost entry, optional
-        One gain set of :func:`wmrcore.experiments.cost_table` (e.g. ``costs["mce"]``).
+        One cost per controller: a number, or a mapping holding ``cost_key`` (e.g. the
+        ensemble means of :func:`wmrcore.experiments.summaries`).
     curvature : mapping controller → {radius / "sum": cost entry}, optional
-        One gain set of :func:`wmrcore.experiments.curvature_cost_table`; the summed cost
-        is compared.
+        The same per circle; the summed cost (``"sum"``) is compared.
     cost_key : str
         Which cost of an entry to compare (default ``"cost_mean"``, the mean over the
         odometry-noise ensemble, as the claims table; ``"cost"`` where the plant has no
         odometry).
+    durations : mapping experiment → float, optional
+        The integration time of each experiment's costs [s] (``"mce"``, ``"sinusoid"``,
+        ``"curvature"``: the summed laps), which turns the rule's 1 mm RMS floor into a
+        cost; an experiment without one is judged on the relative threshold alone (the
+        rule with ``floor_rms = 0``), and its row says so (``floor``).
+    rule : IntervalRule, optional
+        Default: the rule of the criteria in force
+        (:func:`wmrcore.claims.versions.live_rule`).
 
     Returns
     -------
@@ -93,10 +111,13 @@ def controller_comparison(name: str, *, mce: Mapping[str, float] | None = None,
         One row per experiment given: ``experiment``, ``claim`` (id), ``paper`` (the
         claim), ``cost`` (the controller's), ``cost_C3``, ``ratio_to_C3``,
         ``best_interpolation`` / ``best_comparison`` (name, cost) among C1–C3 / C4–C6,
-        ``rank`` (1 = lowest) among ``n`` controllers, ``beats_C3``,
-        ``claim_holds_without`` (C3 the lowest of the others, i.e. the paper's C3-lowest
-        reading of the experiment before the controller joins) and ``claim_survives``
-        (C3 still the lowest with it).
+        ``rank`` (1 = lowest mean, descriptive) among ``n`` controllers, ``vs_C3`` (the
+        rule's :class:`~wmrcore.outcome.Relation` of the controller against C3),
+        ``claim_holds_without`` (the rule's :class:`~wmrcore.outcome.Outcome` of "C3
+        lowest" among the others, the paper's reading before the controller joins; None
+        when C3 is the only other),
+        ``claim_survives`` (the same with it) and ``floor`` (whether the 1 mm floor
+        applied).
 
     Raises
     ------
@@ -107,6 +128,10 @@ def controller_comparison(name: str, *, mce: Mapping[str, float] | None = None,
     if all(v[0] is None for v in given.values()):
         raise ValueError("controller_comparison needs at least one of mce, sinusoid, "
                          "curvature")
+    if rule is None:
+        from .versions import live_rule
+
+        rule = live_rule()
     rows = []
     for exp, claim_id, paper in _COMPARISON_CLAIMS:
         table, key = given[exp]
@@ -118,6 +143,11 @@ def controller_comparison(name: str, *, mce: Mapping[str, float] | None = None,
                 raise ValueError(f"{exp}: no finite cost for controller {need!r} "
                                  f"(have {', '.join(costs) or 'none'})")
         order = sorted(costs, key=costs.get)
+        dur = (durations or {}).get(exp)
+        r = rule if dur is not None else replace(rule, floor_rms=0.0)
+        kw = {"duration": float(dur) if dur is not None else 1.0}
+        vals = {k: [v] for k, v in costs.items()}
+        without = {k: v for k, v in vals.items() if k != name}
         bi = min((c for c in INTERPOLATION if c in costs), key=costs.get)
         comp = [c for c in COMPARISON if c in costs]
         bc = min(comp, key=costs.get) if comp else None
@@ -128,24 +158,23 @@ def controller_comparison(name: str, *, mce: Mapping[str, float] | None = None,
             "best_interpolation": [bi, costs[bi]],
             "best_comparison": [bc, costs[bc]] if bc else None,
             "rank": order.index(name) + 1, "n": len(order),
-            "beats_C3": costs[name] < costs["C3"],
-            "claim_holds_without": [c for c in order if c != name][0] == "C3",
-            "claim_survives": order[0] == "C3",
+            "vs_C3": r.compare(vals[name], vals["C3"], a=name, b="C3", **kw).relation,
+            "claim_holds_without": (r.lowest(without, "C3", **kw)[0] if len(without) > 1
+                                    else None),
+            "claim_survives": r.lowest(vals, "C3", **kw)[0],
+            "floor": dur is not None,
         })
     return rows
 
 
 def comparison_markdown(rows: Sequence[Mapping[str, Any]], name: str) -> str:
     """The rows of :func:`controller_comparison` as a Markdown table."""
-    def holds(b: bool) -> str:
-        return "holds" if b else "does not hold"
-
     header = ["Experiment", "Paper's claim", name, "C3", f"{name} / C3", f"rank of {name}",
               f"claim without {name}", f"claim with {name}"]
     rows = [[_cell(x) for x in (
         r["experiment"], r["paper"], f"{r['cost']:.3f}", f"{r['cost_C3']:.3f}",
         f"{r['ratio_to_C3']:.3f}", f"{r['rank']} of {r['n']}",
-        holds(r["claim_holds_without"]), holds(r["claim_survives"]))] for r in rows]
+        str(r["claim_holds_without"] or "—"), str(r["claim_survives"]))] for r in rows]
     return markdown_table([_cell(h) for h in header], rows)
 
 

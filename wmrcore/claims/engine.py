@@ -1,28 +1,30 @@
-"""The verdict engine: a criterion kind is a class, a verdict a typed record.
+"""The verdict engine: a criterion kind is a class, its finding typed evidence, a verdict a
+record.
 
 Each kind of claim (:mod:`~wmrcore.claims.kinds_mce`, :mod:`~wmrcore.claims.kinds_section3`,
 :mod:`~wmrcore.claims.kinds_section5`, :mod:`~wmrcore.claims.kinds_sizes`) is a subclass of
 :class:`Criterion` built from one claim of the registry (``data/paper/claims.json``) and the
-settings of its criteria version; ``criterion.evaluate(inputs, rule)`` returns a
-:class:`Verdict` whose outcome is a :class:`wmrcore.outcome.Outcome`, whose comparisons are
-:class:`wmrcore.paired.Comparison` objects and whose reason is sentences.  The registry
-kind → class is :data:`wmrcore.claims.kinds.KINDS`; a criteria version is a declared list
-of instances (:mod:`wmrcore.claims.versions`).
+settings of the criteria version; ``criterion.evaluate(inputs, rule)`` returns a
+:class:`Verdict` holding the kind's :class:`~wmrcore.claims.evidence.Evidence` (its
+outcome, comparisons, band, measured value, deciding comparison, and its words).  The
+rule is :class:`wmrcore.outcome.IntervalRule`; every verdict is combined by
+:func:`wmrcore.outcome.combine`.  The registry kind → class is
+:data:`wmrcore.claims.kinds.KINDS`; a criteria version is a declared list of instances
+(:mod:`wmrcore.claims.versions`).
 """
 
 from __future__ import annotations
 
-import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 from .. import store
-from ..outcome import Outcome, Relation
-from ..paired import Comparison, Rule
+from ..outcome import Comparison, IntervalRule, Outcome
+from .evidence import Evidence, evidence_from_dict
 from .inputs import Inputs
 
-__all__ = ["Verdict", "Judgement", "Criterion", "why", "one_line"]
+__all__ = ["Verdict", "Criterion"]
 
 
 @dataclass(frozen=True)
@@ -39,18 +41,14 @@ class Verdict:
         The verdict (prints as its word).
     reason : str
         Why, in sentences, with the numbers that decided it.
-    values : dict
-        The raw numbers (JSON-ready) behind ``ours``.
     inputs : list of str
         Result files read.
-    comparisons : tuple of Comparison
-        The paired comparisons the verdict combined (empty for kinds without any).
+    evidence : Evidence or None
+        What the criterion found, typed (None for the frozen records of v1 and v2, which
+        keep their words only).
     history : dict
         Earlier criteria versions' verdicts on the same paper sentence,
         ``{version: {claim id: verdict word}}``.
-    record : dict
-        The machine-readable summary (:meth:`Criterion.record`): effect, interval, band,
-        direction — what page one and a forest plot need.
     """
 
     id: str
@@ -60,39 +58,59 @@ class Verdict:
     ours: str
     verdict: Outcome
     reason: str
-    values: dict[str, Any]
     inputs: list[str]
-    comparisons: tuple[Comparison, ...] = ()
+    evidence: Evidence | None = None
     history: dict[str, dict[str, str]] = field(default_factory=dict)
-    record: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def comparisons(self) -> tuple[Comparison, ...]:
+        """The comparisons the verdict combined (empty for kinds without any)."""
+        return self.evidence.comparisons if self.evidence is not None else ()
+
+    @property
+    def record(self) -> dict[str, Any]:
+        """The machine-readable summary: ``{id, kind, verdict, reason, effect, interval,
+        band, unit, direction, pair}`` (empty without evidence)."""
+        if self.evidence is None:
+            return {}
+        return {"id": self.id, "kind": self.evidence.kind, "verdict": str(self.verdict),
+                **self.evidence.summary()}
+
+    def sentence(self) -> str:
+        """The evidence's plain sentence (a frozen record: its short and its word)."""
+        if self.evidence is not None:
+            return self.evidence.sentence()
+        return f"{self.short}: {self.verdict}."
 
     def with_history(self, history: Mapping[str, Mapping[str, str]]) -> Verdict:
         """A copy with ``history`` (earlier versions' verdicts) attached."""
         return replace(self, history={k: dict(v) for k, v in history.items()})
 
     def as_dict(self) -> dict[str, Any]:
-        """The JSON record: ``{id, short, where, paper, ours, verdict, reason, values,
-        inputs}``; each history entry sits in ``values`` under its version's name, and a
-        non-empty :attr:`record` under ``"record"``."""
-        values = {**self.values, **self.history}
+        """The JSON record: ``{id, short, where, paper, ours, verdict, reason, sentence,
+        inputs, history}``, with ``evidence`` (:meth:`Evidence.as_dict`) and ``record``
+        where there is evidence."""
         out = {"id": self.id, "short": self.short, "where": self.where, "paper": self.paper,
                "ours": self.ours, "verdict": str(self.verdict), "reason": self.reason,
-               "values": store.to_jsonable(values), "inputs": list(self.inputs)}
-        if self.record:
+               "sentence": self.sentence(), "inputs": list(self.inputs),
+               "history": {k: dict(v) for k, v in self.history.items()}}
+        if self.evidence is not None:
+            out["evidence"] = store.to_jsonable(self.evidence.as_dict())
             out["record"] = store.to_jsonable(self.record)
         return out
 
-
-@dataclass(frozen=True)
-class Judgement:
-    """What a criterion found, before it is dressed as a :class:`Verdict`."""
-
-    ours: str
-    outcome: Outcome
-    reason: str
-    values: dict[str, Any]
-    comparisons: tuple[Comparison, ...] = ()
-    record: dict[str, Any] = field(default_factory=dict)
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Verdict:
+        """Read back a record of :meth:`as_dict` (``claims.json``), its evidence typed."""
+        missing = [k for k in ("id", "short", "where", "paper", "ours", "verdict", "reason",
+                               "inputs") if k not in d]
+        if missing:
+            raise ValueError(f"verdict record {d.get('id')!r} lacks {', '.join(missing)}")
+        ev = d.get("evidence")
+        return cls(str(d["id"]), d["short"], d["where"], d["paper"], d["ours"],
+                   Outcome(d["verdict"]), d["reason"], list(d["inputs"]),
+                   None if ev is None else evidence_from_dict(ev),
+                   {k: dict(v) for k, v in (d.get("history") or {}).items()})
 
 
 class Criterion:
@@ -102,7 +120,7 @@ class Criterion:
     ----------
     spec : mapping
         The claim as typed in the registry (``id``, ``short``, ``where``, ``paper``,
-        ``kind``, ``inputs``, ``criterion`` and the kind's own fields).
+        ``says``, ``kind``, ``inputs``, ``criterion`` and the kind's own fields).
     settings : mapping
         The criteria version's shared settings (``steady_state``, ``oscillation``, …).
     """
@@ -110,8 +128,6 @@ class Criterion:
     kind: ClassVar[str] = ""
     #: The registry fields this kind needs beyond the common ones.
     needs: ClassVar[tuple[str, ...]] = ()
-    #: The relation of its comparisons in the statement's favour.
-    want: ClassVar[Relation] = Relation.LOWER
 
     def __init__(self, spec: Mapping[str, Any], settings: Mapping[str, Any] | None = None
                  ) -> None:
@@ -126,6 +142,12 @@ class Criterion:
     def id(self) -> str:
         return str(self.spec["id"])
 
+    @property
+    def says(self) -> str:
+        """The paper's statement in plain words (the registry's ``says``, else its
+        ``short``)."""
+        return str(self.spec.get("says") or self.spec["short"])
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self.id!r})"
 
@@ -134,65 +156,22 @@ class Criterion:
         (kinds without a window return themselves)."""
         return self
 
-    def judge(self, inp: Inputs, rule: Rule) -> Judgement:  # pragma: no cover - abstract
+    def judge(self, inp: Inputs, rule: IntervalRule) -> Evidence:  # pragma: no cover
         raise NotImplementedError
 
-    def evaluate(self, inputs: Any, rule: Rule, *, check: bool = True) -> Verdict:
+    def evaluate(self, inputs: Any, rule: IntervalRule, *, check: bool = True) -> Verdict:
         """The verdict on the claim; ``inputs``: an :class:`Inputs`, a results folder, a
         sequence of folders or a :class:`wmrcore.paths.Outputs`.
 
         Raises
         ------
+        MissingInput
+            When an input file is missing (naming it).
         ValueError
-            When an input file is missing (naming it) or lacks what the claim needs.
+            When an input file lacks what the claim needs.
         """
         inp = inputs if isinstance(inputs, Inputs) else Inputs(inputs, check=check)
-        j = self.judge(inp, rule)
+        ev = self.judge(inp, rule)
         c = self.spec
-        return Verdict(c["id"], c["short"], c["where"], c["paper"], j.ours, Outcome(j.outcome),
-                       j.reason, store.to_jsonable(j.values),
-                       inp.described() or list(c["inputs"]), tuple(j.comparisons),
-                       record=self.record(j, rule))
-
-    def record(self, j: Judgement, rule: Rule | None) -> dict[str, Any]:
-        """The machine-readable summary of a verdict: ``{"id", "kind", "verdict",
-        "reason", "effect", "interval", "band", "unit", "direction", "pair"}``.
-
-        A kind that states a size gives its effect, interval and band itself; for an
-        ordering the record is the comparison least in the statement's favour (the one
-        that decides an intersection–union test), as a relative difference ``d̄ / b̄`` with
-        its interval and the margin as the band; kinds without either leave them None.
-        """
-        rec: dict[str, Any] = {"id": self.id, "kind": self.kind, "verdict": str(j.outcome),
-                               "reason": one_line(j.reason), "effect": None,
-                               "interval": None, "band": None, "unit": None,
-                               "direction": None, "pair": None}
-        if j.record:
-            rec.update(j.record)
-        elif j.comparisons and rule is not None:
-            sign = 1.0 if self.want == Relation.LOWER else -1.0
-            c = max(j.comparisons, key=lambda x: sign * x.rel)
-            b = abs(c.mean_b) or 1.0
-            half = c.margin / b if c.margin is not None else rule.rel_min
-            rec.update({"effect": c.rel, "unit": "relative difference",
-                        "interval": None if c.ci is None else [c.ci[0] / b, c.ci[1] / b],
-                        "band": [[-half, half]], "direction": str(c.outcome),
-                        "pair": [c.a, c.b], "reason": one_line(f"{c.a} vs {c.b}: {c.reason}")})
-        return rec
-
-
-# A sentence ends at ". " before a capital or a digit, not after an abbreviation
-# ("eq. 20", "Fig. 8", "e.g. the", "vs. C3").
-_SENTENCE_END = re.compile(r"(?<!\beq)(?<!\bEq)(?<!\beqs)(?<!\bFig)(?<!\bfig)(?<!e\.g)(?<!i\.e)"
-                           r"(?<!\bvs)(?<!\bcf)\.\s+(?=[A-Z0-9(])")
-
-
-def one_line(text: str, limit: int = 200) -> str:
-    """The first sentence of ``text``, at most ``limit`` characters."""
-    first = _SENTENCE_END.split(text, maxsplit=1)[0].strip()
-    return first if len(first) <= limit else first[: limit - 1].rstrip() + "…"
-
-
-def why(comps: Sequence[Comparison]) -> str:
-    """``"a vs b: outcome — reason; …"`` of comparisons."""
-    return "; ".join(f"{c.a} vs {c.b}: {c.outcome} — {c.reason}" for c in comps)
+        return Verdict(c["id"], c["short"], c["where"], c["paper"], ev.ours(), ev.outcome,
+                       ev.why(), inp.described() or list(c["inputs"]), ev)

@@ -9,7 +9,7 @@ from typing import Any
 
 from .. import store
 
-__all__ = ["REPEATABILITY_FILES", "Inputs"]
+__all__ = ["REPEATABILITY_FILES", "Inputs", "MissingInput"]
 
 #: Files accepted, in order, as the repeated-MCE input of the ordering claim: the table of
 #: the ``mce_repeatability`` notebook, else the claims notebook's own small repetition
@@ -18,6 +18,20 @@ REPEATABILITY_FILES = ("mce_repeatability.csv", "mce_seeds.json")
 
 
 # ----------------------------------------------------------------------------- inputs
+
+
+class MissingInput(ValueError):
+    """An input file of a verdict is missing (a rerun in which the notebook that makes it
+    did not run): the claim is *pending*.  ``names``: the file(s) looked for; ``where``:
+    where they were looked for."""
+
+    def __init__(self, names: Sequence[str], where: str) -> None:
+        self.names = tuple(names)
+        self.where = where
+        what = (f"input file {self.names[0]} of a verdict is missing" if len(self.names) == 1
+                else f"input file of a verdict is missing: none of {', '.join(self.names)} "
+                     "exists")
+        super().__init__(f"{what}: {where} (run the notebook that makes it)")
 
 
 class Inputs:
@@ -69,8 +83,7 @@ class Inputs:
     def require(self, name: str) -> Path:
         p = self.path(name)
         if not p.exists():
-            raise ValueError(f"input file {name} of a verdict is missing: {p} does not exist "
-                             "(run the notebook that makes it)")
+            raise MissingInput([name], f"{p} does not exist")
         if name not in self.used:
             self.used.append(name)
         return p
@@ -93,6 +106,4 @@ class Inputs:
         for n in names:
             if self.path(n).exists():
                 return n
-        where = ", ".join(str(f) for f in self.folders)
-        raise ValueError(f"input file of a verdict is missing: none of {', '.join(names)} "
-                         f"exists in {where} (run the notebook that makes it)")
+        raise MissingInput(names, "in " + ", ".join(str(f) for f in self.folders))

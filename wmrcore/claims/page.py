@@ -1,10 +1,13 @@
-"""The verdicts rendered for the book: page one, the claims chapter, the criteria, the moves.
+"""The verdicts rendered for the book: page one's counts, the claims chapter, the criteria,
+the moves, the erratum, the sensitivity.
 
 Every function returns MyST Markdown generated from :class:`~wmrcore.claims.engine.Verdict`
-records of the engine (criteria v3 current, v2 and v1 beside); the chapter "What
-reproduced" and the introduction include the snippets the claims notebook writes.  Each
-claim's block in the chapter carries the anchor ``claim-<id>`` (:func:`anchor`).  Details
-fold with sphinx-design's ``dropdown`` directive (part of Jupyter Book 1).
+records of the engine (criteria v3, the one evaluated) and of the frozen records of v2 and
+v1 beside (:mod:`wmrcore.claims.records`); the chapter "What reproduced" and the
+introduction include the snippets the claims notebook writes.  The claims' words are their
+evidence's (:mod:`wmrcore.claims.evidence`); this module assembles them.  Each claim's
+block in the chapter carries the anchor ``claim-<id>`` (:func:`anchor`).  Details fold
+with sphinx-design's ``dropdown`` directive (part of Jupyter Book 1).
 """
 
 from __future__ import annotations
@@ -12,18 +15,24 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from ..outcome import Outcome
-from ..reporting import cell, markdown_table
+from ..outcome import Comparison, Outcome
+from ..reporting import cell, markdown_table, stable
 from .engine import Verdict
-from .readings import READINGS
+from .evidence_orderings import OrderingEvidence, SteadyEvidence
+from .evidence_sizes import ImprovementEvidence, RatioEvidence, size_words
 
-__all__ = ["MAPS", "VERDICTS_V3", "anchor", "counts_markdown", "summary_markdown",
-           "compact_table_markdown", "details_markdown", "criteria_version_markdown",
-           "moves", "moves_markdown", "sensitivity_markdown", "ABBREVIATIONS"]
+__all__ = ["MAPS", "VERDICTS_V3", "VERDICTS_V2", "VERDICTS_V1", "anchor", "counts_markdown",
+           "summary_markdown", "compact_table_markdown", "details_markdown",
+           "criteria_version_markdown", "erratum_markdown", "moves", "moves_markdown",
+           "sensitivity_markdown", "ABBREVIATIONS"]
 
-#: The verdicts criteria v3 can give (v2 had "indistinguishable here" for the last).
+#: The verdicts criteria v3 gives.
 VERDICTS_V3 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED,
                Outcome.UNDECIDED_HERE)
+#: The verdicts of the frozen v2 and v1 records.
+VERDICTS_V2 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED,
+               Outcome.INDISTINGUISHABLE_HERE)
+VERDICTS_V1 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED)
 
 #: The map (book chapter and section) that explains a claim that did not reproduce.
 MAPS: dict[str, tuple[str, str]] = {
@@ -43,8 +52,6 @@ MAPS: dict[str, tuple[str, str]] = {
 #: Short forms of the verdicts in the wide sensitivity grid.
 ABBREVIATIONS = {Outcome.REPRODUCED: "R", Outcome.PARTLY: "P", Outcome.NOT_REPRODUCED: "N",
                  Outcome.INDISTINGUISHABLE_HERE: "I", Outcome.UNDECIDED_HERE: "U"}
-
-_SIZE_KINDS = ("ratio_band", "improvement_band")
 
 
 def anchor(claim_id: str) -> str:
@@ -72,36 +79,40 @@ def _map_link(v: Verdict) -> str:
 def _counts(verdicts: Sequence[Verdict], kinds: Sequence[Outcome]) -> str:
     c = {k: sum(v.verdict == k for v in verdicts) for k in kinds}
     parts = [f"**{c[k]} {k}**" for k in kinds if c[k] or k != Outcome.PARTLY]
+    pending = sum(v.verdict == Outcome.PENDING for v in verdicts)
+    if pending:
+        parts.append(f"**{pending} pending**")
     return ", ".join(parts[:-1]) + " and " + parts[-1]
 
 
 def counts_markdown(v3: Sequence[Verdict], v2: Sequence[Verdict],
                     v1: Sequence[Verdict]) -> str:
-    """Page one's first line: the counts under v3, with v2's and v1's beside."""
+    """Page one's first line: the counts under v3, with the frozen v2 and v1 records'
+    beside."""
     moved = len(moves(v3, v2))
     return (f"Of the paper's **{len(v3)} claims** (criteria v3), "
             + _counts(v3, VERDICTS_V3) + " — *undecided here*: the data cannot tell (an "
             "interval overlaps the margin of 1 % or 1 mm RMS, or the edge of the claimed "
-            "size). Under criteria v2 the same claims were "
-            + _counts(v2, (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED,
-                           Outcome.INDISTINGUISHABLE_HERE))
+            "size). Under criteria v2 (a frozen record of the reference results) the same "
+            "claims were " + _counts(v2, VERDICTS_V2)
             + f"; under v1 (fixed before any result; a frozen record, {len(v1)} rows) "
-            + _counts(v1, (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED))
+            + _counts(v1, VERDICTS_V1)
             + f". {moved} {'verdict' if moved == 1 else 'verdicts'} moved from v2 to v3 "
-            "(criteria revised after the v2 "
-            "verdicts were seen; each move and its reason in the chapter *What reproduced*).\n")
+            "(criteria revised after the v2 verdicts were seen; each move and its reason in "
+            "the chapter *What reproduced*).\n")
 
 
 def summary_markdown(verdicts: Sequence[Verdict]) -> str:
     """Page one's table: one line per claim (where, v3 verdict, v2 and v1 beside)."""
     rows = [[cell(v.short), cell(v.where), f"**{v.verdict}**", cell(_old(v, "v2")),
              cell(_old(v, "v1"))] for v in verdicts]
-    return markdown_table(["Claim", "Where", "Verdict", "v2 verdict", "v1 verdict"], rows)
+    return markdown_table(["Claim", "Where", "Verdict", "v2 (frozen)", "v1 (frozen)"], rows)
 
 
 def compact_table_markdown(verdicts: Sequence[Verdict],
                            extra: tuple[str, Mapping[str, str]] | None = None) -> str:
-    """Claim, the paper, ours, the verdict (v2 and v1 beside) — one row per sentence.
+    """Claim, the paper, ours, the verdict (the frozen v2 and v1 beside) — one row per
+    sentence.
 
     ``extra = (header, {claim id: Markdown})`` adds a column after the verdict (the
     claims chapter's "On the physics robot"); a claim it does not name gets "—".
@@ -116,64 +127,106 @@ def compact_table_markdown(verdicts: Sequence[Verdict],
         if extra is not None:
             row.append(extra[1].get(v.id, "—"))
         rows.append(row + [cell(_old(v, "v2")), cell(_old(v, "v1"))])
-    return markdown_table(head + ["v2", "v1"], rows)
+    return markdown_table(head + ["v2 (frozen)", "v1 (frozen)"], rows)
 
 
-def _comparisons_table(comps: Sequence[Mapping[str, Any]]) -> str:
+def _comparisons_table(comps: Sequence[Comparison], labels: Sequence[str] | None = None
+                       ) -> str:
     rows = []
-    for c in comps:
-        ci = c.get("ci")
-        rows.append([f"{c['a']} vs {c['b']}", f"{c['diff']:+.4g}",
-                     "–" if ci is None else f"[{ci[0]:+.3g}, {ci[1]:+.3g}]",
-                     "–" if c.get("margin") is None else f"±{c['margin']:.3g}",
-                     f"{100 * c['rel']:+.1f} %", f"{1000 * c['rms_diff']:+.2f}",
-                     f"{100 * c['frac_a_lower']:.0f} %", c["outcome"]])
+    for i, c in enumerate(comps):
+        pair = f"{c.a} vs {c.b}" + (f" ({labels[i]})" if labels else "")
+        rows.append([pair, f"{c.diff:+.4g}",
+                     "–" if c.ci is None else f"[{c.ci[0]:+.3g}, {c.ci[1]:+.3g}]",
+                     f"±{c.margin:.3g}", f"{100 * c.rel:+.1f} %",
+                     f"{1000 * c.rms_diff:+.2f}", f"{100 * c.frac_a_lower:.0f} %",
+                     str(c.relation)])
     return markdown_table(["pair", "mean difference", "95 % interval", "margin", "relative",
                            "RMS diff. [mm]", "pairs a lower", "found"], rows)
 
 
-def _readings_block(values: Mapping[str, Any]) -> list[str]:
-    out = []
-    rd = values.get("readings")
-    if isinstance(rd, Mapping) and all(k in rd for k in READINGS):
-        for k in READINGS:
-            r = rd[k]
-            note = f" ({r['note']})" if r.get("note") else ""
-            out += ["", f"*{k.replace('_', '-')} reading*: {r['outcome']}{note}", "",
-                    _comparisons_table(r["comparisons"])]
-    elif isinstance(rd, Mapping):          # ratio claims: reading/point → ratio
-        rows = [[k, f"{r['ratio']:.3f}", "–" if r["ci"] is None else
-                 f"[{r['ci'][0]:.3f}, {r['ci'][1]:.3f}]", ", ".join(r["targets_met"]) or "none",
-                 r.get("direction", "–"), r["verdict"]] for k, r in rd.items()]
-        out += ["", markdown_table(["reading / point scored", "ratio", "95 % interval",
-                                    "inside the band of", "direction", "reading's result"],
-                                   rows)]
-    comps = values.get("comparisons")
-    if comps and isinstance(comps[0], Mapping) and "diff" in comps[0]:
-        out += ["", _comparisons_table(comps)]
+def _reading_label(name: str) -> str:
+    return name.replace("_", "-").replace("/", ", ")
+
+
+def _evidence_block(v: Verdict, spec: Mapping[str, Any]) -> list[str]:
+    """The tables of a claim's evidence (the readings and their comparisons)."""
+    ev, out = v.evidence, []
+    if isinstance(ev, OrderingEvidence):
+        labels = list(getattr(ev, "experiments", ())) or None
+        for r in ev.readings:
+            note = f" ({r.note})" if r.note else ""
+            out += ["", f"*{_reading_label(r.name)} reading*: {r.outcome}{note}", "",
+                    _comparisons_table(r.comparisons, labels)]
+    elif isinstance(ev, SteadyEvidence):
+        for case, readings in zip(ev.cases, ev.per_case, strict=True):
+            for r in readings:
+                note = f" ({r.note})" if r.note else ""
+                out += ["", f"*R {case} m, {_reading_label(r.name)} reading*: {r.outcome}"
+                        f"{note}", "", _comparisons_table(r.comparisons)]
+    elif isinstance(ev, RatioEvidence):
+        rows = [[_reading_label(r.name), f"{r.value:.3f}", "–" if r.interval is None else
+                 f"[{r.interval[0]:.3f}, {r.interval[1]:.3f}]",
+                 f"{size_words(r.size)} {ev.bands_text()}",
+                 f"{r.direction.relation} ({r.direction.a} vs {r.direction.b})",
+                 str(r.outcome)] for r in ev.readings]
+        out += ["", markdown_table(["reading, point scored", "ratio", "95 % interval",
+                                    "size", "direction", "reading's verdict"], rows)]
+        if ev.per_case:
+            out += ["", "Per circle (believed pose, at the axle): " + "; ".join(
+                f"R {k} m: {ev.numerator}/{ev.denominator} = {stable(m)}"
+                + ("" if ci is None else f" [{stable(ci[0])}, {stable(ci[1])}]")
+                for k, (m, ci) in ev.per_case.items()) + "."]
+        if ev.literal is not None:
+            lit = ev.literal
+            out += ["", f"**A reading not adopted** ({lit.label}: {lit.target:g} ± "
+                    f"{lit.band:g}; the summed ratio is "
+                    f"{size_words([lit.size])} it): {spec['literal_reading']['text']}"]
+    elif isinstance(ev, ImprovementEvidence):
+        rows = [[p.experiment, f"{p.a} over {p.b}", f"{100 * p.value:+.3f} %",
+                 "–" if p.interval is None else
+                 f"[{100 * p.interval[0]:+.3f}, {100 * p.interval[1]:+.3f}] %",
+                 f"{size_words([p.size])} the band", str(p.direction.relation),
+                 str(p.outcome)] for p in ev.parts]
+        out += ["", markdown_table(["experiment", "pair", "RMS improvement", "95 % interval",
+                                    "size", "direction", "verdict"], rows)]
     return out
+
+
+def _erratum_moves(section: Mapping[str, Any]) -> dict[str, dict[str, Any]]:
+    return {m["id"]: {**m, "erratum": e["id"], "declared": e["declared"]}
+            for e in section.get("errata", []) for m in e.get("moved", [])}
 
 
 def details_markdown(verdicts: Sequence[Verdict], section: Mapping[str, Any],
                      v2: Sequence[Verdict] = (), v1: Sequence[Verdict] = ()) -> str:
-    """One folded block per claim, anchored ``claim-<id>``: the criterion, the reason in
-    sentences, the readings, the inputs, and the v2 and v1 verdicts with their reasons."""
+    """One folded block per claim, anchored ``claim-<id>``: the criterion, the sentence,
+    the reason, the evidence's tables, the inputs, the verdict before an erratum, and the
+    frozen v2 and v1 verdicts with their reasons."""
     crit = {c["id"]: c for c in section["claims"]}
     old = {"v2": {v.id: v for v in v2}, "v1": {v.id: v for v in v1}}
+    errata = _erratum_moves(section)
     blocks = []
     for v in verdicts:
         c = crit[v.id]
         lines = [f"({anchor(v.id)})=", f":::{{dropdown}} {v.short} — {v.verdict}", "",
                  f"**Where**: {v.where}. **The paper**: {v.paper}", "",
                  f"**Criterion (v{section['version']})**: {c['criterion']['text']}", "",
+                 f"**In one sentence**: {v.sentence()}", "",
                  f"**Ours**: {v.ours}", "", f"**Why**: {v.reason}"]
-        lines += _readings_block(v.values)
+        if v.evidence is not None:
+            lines += _evidence_block(v, c)
         lines += ["", "**Inputs**: " + ", ".join(f"`{i}`" for i in v.inputs)]
+        if v.id in errata:
+            e = errata[v.id]
+            lines += ["", f"**Before erratum {e['erratum']}** (declared {e['declared']}, "
+                      f"revised after results were seen): {e['before']} — now "
+                      f"{e['after']}. {e['reason']}"]
         for name in ("v2", "v1"):
             for old_id in (v.history.get(name) or {}):
                 if old_id in old[name]:
                     o = old[name][old_id]
-                    lines += ["", f"**{name} verdict** ({old_id}): {o.verdict} — {o.reason}"]
+                    lines += ["", f"**{name} verdict** (frozen record, {old_id}): "
+                              f"{o.verdict} — {o.reason}"]
         link = _map_link(v)
         if link:
             lines += ["", f"**The map that explains it**: {link} (chapter {{doc}}`/maps`)."]
@@ -186,11 +239,12 @@ def criteria_version_markdown(section: Mapping[str, Any]) -> str:
     """A version's criteria (rendered before the results), with when and how they were
     written."""
     s = section
+    rule = s.get("interval_rule") or s.get("tie_rule")
     lines = [f"**Written**: {s['written']}", "",
              "**Verdicts**: " + "; ".join(f"*{k}* — {t}" for k, t in s["verdicts"].items())
              + ".", "", "**Readings**: " + " ".join(
                  f"*{k.replace('_', '-')}* — {t}" for k, t in s["readings"].items()), "",
-             f"**{'Interval' if s['version'] >= 3 else 'Tie'} rule**: {s['tie_rule']['text']}",
+             f"**{'Interval' if 'interval_rule' in s else 'Tie'} rule**: {rule['text']}",
              "", f"**Steady state**: {s['steady_state']['text']}", "",
              f"**Oscillation**: {s['oscillation']['text']}", ""]
     for c in s["claims"]:
@@ -200,24 +254,46 @@ def criteria_version_markdown(section: Mapping[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def erratum_markdown(section: Mapping[str, Any], verdicts: Sequence[Verdict]) -> str:
+    """Each erratum of a version: declared when, why, the rule before and after, and the
+    verdicts it moved (its closing note, a dated record), with today's verdict beside."""
+    now = {v.id: v for v in verdicts}
+    out = []
+    for e in section.get("errata", []):
+        out += [f"**Erratum {e['id']}** — declared {e['declared']}, **{e['label'].lower()}**. "
+                f"{e['reason']}", "", f"*Before*: {e['before']}", "", f"*After*: {e['after']}",
+                ""]
+        if "closing_note" in e:
+            out += [f"*Closing note* ({e['closing_note']['date']}): "
+                    f"{e['closing_note']['text']}", ""]
+        moved = e.get("moved", [])
+        if moved:
+            rows = [[cell(now[m["id"]].short if m["id"] in now else m["id"]), m["before"],
+                     f"**{m['after']}**", str(now[m["id"]].verdict) if m["id"] in now else "—",
+                     cell(m["reason"])] for m in moved]
+            out += [markdown_table(["Claim", "before the erratum", "after", "today",
+                                    "why it moved"], rows), ""]
+    return "\n".join(out).rstrip() + "\n" if out else "No erratum.\n"
+
+
 def moves(v3: Sequence[Verdict], v2: Sequence[Verdict]) -> list[dict[str, str]]:
-    """Every verdict that moved from v2 to v3, with the reason: ``{id, short, v2, v3,
-    reason}``."""
+    """Every verdict that moved from the frozen v2 record to v3, with the reason:
+    ``{id, short, v2, v3, reason}``."""
     old = {v.id: v for v in v2}
     out = []
     for v in v3:
         o = old.get(v.id)
-        if o is None or o.verdict == v.verdict:
+        if o is None or o.verdict == v.verdict or v.evidence is None:
             continue
-        kind = v.record.get("kind", "")
-        if kind in _SIZE_KINDS:
-            why = ("v3 sets the interval of the measured effect against the claim's band "
-                   "(v2 judged the size only after a decided direction): ")
+        if isinstance(v.evidence, (RatioEvidence, ImprovementEvidence)):
+            why = ("v3 reads the size's interval against the claim's band and its direction "
+                   "by the interval rule (v2 judged the size only after a decided direction, "
+                   "and called an undecided one a tie): ")
         else:
             why = ("v3 tells equal from undecided (v2 called both a tie; an ordering whose "
                    "comparisons are equal within the margin is refuted): ")
         out.append({"id": v.id, "short": v.short, "v2": str(o.verdict), "v3": str(v.verdict),
-                    "reason": why + v.record.get("reason", "")})
+                    "reason": why + v.evidence.reason()})
     return out
 
 
@@ -227,13 +303,15 @@ def moves_markdown(v3: Sequence[Verdict], v2: Sequence[Verdict]) -> str:
     if not m:
         return "No verdict moved from v2 to v3.\n"
     rows = [[cell(x["short"]), x["v2"], f"**{x['v3']}**", cell(x["reason"])] for x in m]
-    return (f"{len(m)} of {len(v3)} verdicts moved from criteria v2 to v3:\n\n"
+    return (f"{len(m)} of {len(v3)} verdicts moved from criteria v2 (frozen record) to v3:\n\n"
             + markdown_table(["Claim", "v2 verdict", "Verdict", "Why it moved"], rows))
 
 
 def sensitivity_markdown(sens: Mapping[str, Any], verdicts: Sequence[Verdict],
                          version: str = "v3") -> str:
-    """How each verdict moves with the threshold × floor grid and the steady-state window."""
+    """How each verdict moves with the threshold × floor grid and the steady-state window
+    (``sens``: :meth:`~wmrcore.claims.versions.CriteriaVersion.sensitivity`, or the frozen
+    v2 record's)."""
     short = {v.id: v.short for v in verdicts}
     keys = list(sens["grid"])
     legend = ", ".join(f"{a} = {k}" for k, a in ABBREVIATIONS.items())

@@ -1,4 +1,4 @@
-"""Reading the long cost tables into paired readings (criteria v2 and v3).
+"""Reading the long cost tables into paired readings (criteria v3).
 
 The experiments' results reach the claims only through the long cost tables
 ``experiment_costs_<experiment>.csv`` (:mod:`wmrcore.experiments.costs`).  A *reading* is
@@ -8,28 +8,21 @@ one pose of the robot experiments: ``believed`` (odometry, primary), ``true``, a
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
-from .. import paired, paper
+from .. import paper
 from ..experiments.costs import CostTable, read_cost_tables
-from ..outcome import Outcome
 from .inputs import Inputs
 
-__all__ = ["READINGS", "cost_table", "quantity", "reading_values",
-           "paired_kwargs", "readings", "reading_word", "stored"]
+__all__ = ["READINGS", "cost_table", "quantity", "reading_values", "paired_kwargs",
+           "other_cases"]
 
 READINGS = ("believed", "true", "noise_free")
 
 _TABLES: dict[tuple, CostTable] = {}
-
-
-def reading_word(outcome: Outcome, rule: paired.Rule) -> str:
-    """How a reading's outcome is written: the outcome's own word, whatever the rule."""
-    return str(outcome)
-
 
 def cost_table(inp: Inputs, claim: Mapping[str, Any]) -> CostTable:
     """The claim's cost tables, each parsed once per file version (the claims read the
@@ -66,32 +59,25 @@ def reading_values(t: CostTable, exp: str, case: str, reading: str, base: str = 
     return t.single(exp, case, gainset, "noise_free", quantity(base, "true"), ctrls), note
 
 
-def paired_kwargs(t: CostTable, exp: str, case: str, base: str, rule: paired.Rule
-                  ) -> dict[str, Any]:
-    """The keywords of :func:`wmrcore.paired.compare` for ``base`` (cost or RMS)."""
+def paired_kwargs(t: CostTable, exp: str, case: str, base: str) -> dict[str, Any]:
+    """The keywords of :meth:`wmrcore.outcome.IntervalRule.compare` for ``base`` (a cost
+    or an RMS error)."""
     if base.startswith("rms"):
-        return {"scale": "rms", "rule": rule}
-    return {"scale": "cost", "duration": t.duration(exp, case, "mce"), "rule": rule}
+        return {"scale": "rms"}
+    return {"scale": "cost", "duration": t.duration(exp, case, "mce")}
 
 
-def readings(fn: Callable[..., tuple[Outcome, list[paired.Comparison]]], t: CostTable,
-             claim: Mapping[str, Any], rule: paired.Rule, base: str = "cost"
-             ) -> dict[str, dict[str, Any]]:
-    """``fn(values, **paired_kwargs)`` in every reading: ``{reading: {"outcome",
-    "verdict", "comparisons", "objects", "note", "means"}}`` (``verdict``: the
-    :class:`Outcome`; ``outcome``: its written word; ``objects``: the Comparisons)."""
-    out = {}
-    for rd in READINGS:
-        vals, note = reading_values(t, claim["experiment"], claim["case"], rd, base)
-        res, comps = fn(vals, **paired_kwargs(t, claim["experiment"], claim["case"], base,
-                                              rule))
-        out[rd] = {"outcome": reading_word(res, rule), "verdict": res, "objects": comps,
-                   "comparisons": [c.as_dict() for c in comps], "note": note,
-                   "means": {k: float(np.mean(v)) for k, v in vals.items()}}
-    return out
+def other_cases(t: CostTable, exp: str, case: str) -> list[str]:
+    """The cases a summed case (``"sum"``) adds up: the experiment's other cases, in
+    numeric order where they are numbers (none for any other case)."""
+    if case != "sum":
+        return []
+    cases = {r.case for r in t.select(experiment=exp)} - {case}
 
+    def key(c: str) -> tuple[int, float, str]:
+        try:
+            return (0, float(c), c)
+        except ValueError:
+            return (1, 0.0, c)
 
-def stored(rd: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
-    """The readings as stored in ``values`` (without the typed objects)."""
-    return {k: {f: x for f, x in r.items() if f not in ("verdict", "objects")}
-            for k, r in rd.items()}
+    return sorted(cases, key=key)

@@ -1,8 +1,10 @@
-"""The claims registry ``data/paper/claims.json``: loading it, its verdicts, its criteria.
+"""The claims registry ``data/paper/claims.json``: loading it, its verdicts, the v1 criteria.
 
 The claims are *data*: the registry types each claim once — where the paper makes it,
 its number or wording, the result files it is judged on, and the criterion of each
-verdict, written before any result was read.
+verdict under each criteria version (v1, fixed before any result was read; v2 and v3,
+written after results were seen, and saying so).  The v1 criteria are the registry's
+``claims``; :func:`criteria_markdown` renders them.
 """
 
 from __future__ import annotations
@@ -25,8 +27,8 @@ COMPARISON = paper.COMPARISON
 ALL = paper.CONTROLLERS
 
 
-#: The kinds of the v1 criteria (``claims`` of the registry; evaluated by
-#: :data:`wmrcore.claims.evaluators.EVALUATORS_V1`).
+#: The kinds of the v1 criteria (``claims`` of the registry; their verdicts are the frozen
+#: record :func:`wmrcore.claims.records.v1_verdicts`).
 V1_KINDS = ("table1_minima", "table1_gains", "fraction_below_min", "seed_ordering", "extreme",
             "ratio", "improvement", "sample_size", "convergence")
 
@@ -60,7 +62,8 @@ def check_claims(claims: Any, kinds: Collection[str], where: str) -> None:
 
 
 def criteria_markdown(registry: Mapping[str, Any] | None = None) -> str:
-    """The verdict criteria of every claim as a Markdown list (rendered before results)."""
+    """The v1 criteria of every claim as a Markdown list, after the registry's definitions
+    of the verdict words and its note on the costs."""
     reg = registry if registry is not None else load_claims()
     lines = ["Verdicts: " + "; ".join(f"**{k}** — {v}" for k, v in reg["verdicts"].items())
              + ".", "", f"Costs: {reg.get('cost_key_note', '')}", ""]
@@ -69,5 +72,3 @@ def criteria_markdown(registry: Mapping[str, Any] | None = None) -> str:
         lines.append(f"- **{c['short']}** ({c['where']}; inputs {inputs}): "
                      f"{c['criterion']['text']}")
     return "\n".join(lines) + "\n"
-
-

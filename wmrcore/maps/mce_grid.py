@@ -8,13 +8,14 @@ cell of a grid of start poses × plants, with the same seed (hence the same gain
 every cell.  Per cell it records
 
 * each controller's minimum CΦ (eq. 23), its trial, arg-min gains and any gain at the edge;
-* the pairwise verdicts of the minima under the tie rule (:mod:`wmrcore.paired`; one MCE
-  per cell: no interval, the relative 1 % and the 1 mm RMS floor decide); where two
+* the pairwise comparisons of the minima under the criteria's interval rule
+  (:class:`wmrcore.outcome.IntervalRule`; one MCE per cell: no interval, so the point
+  difference against the margin of 1 % or 1 mm RMS: equal, lower or higher); where two
   controllers met the *same* gain draws (C1–C3 share the box (0, 5)³, :mod:`wmrcore.seeds`),
   the paired comparison over all trials — a statement about the whole box;
 * Table 1 beside (:func:`table1_verdict`): whether each of C1–C3's minima is within
   :data:`REACH_FACTOR` of Table 1's value, and the engine's verdict on Table 1's ordering
-  C3 < C2 < C1 there under the tie rule.
+  C3 < C2 < C1 there (:meth:`~wmrcore.outcome.IntervalRule.chain`).
 
 :func:`start_poses` and :data:`PLANTS` give the default grid: six start poses and four
 plants (the unlimited unicycle; velocity limits only — the MobileSim-like plant, every
@@ -34,18 +35,17 @@ from typing import Any
 import numpy as np
 
 from .. import mce as _mce
-from .. import paired as _paired
 from .. import paper as _paper
 from .. import plants as _plants
 from .. import store
+from ..claims.versions import live_rule
 from ..controllers import NAMES as CONTROLLER_NAMES
-from ..outcome import Outcome, Relation
+from ..outcome import IntervalRule, Outcome, Relation, combine
 from ..references import sinusoid
 from ..validation import check_int_at_least, check_positive
 
-__all__ = ["REACH_FACTOR", "AT_EDGE", "TIE_RULE", "TABLE1_STATUSES", "ORDERING_OUTCOME",
-           "PLANTS", "start_poses", "GridCell", "MCEGrid", "mce_grid", "table1_verdict",
-           "grid_executor"]
+__all__ = ["REACH_FACTOR", "AT_EDGE", "TABLE1_STATUSES", "PLANTS", "start_poses", "GridCell",
+           "MCEGrid", "mce_grid", "table1_verdict", "grid_executor"]
 
 #: A minimum "reaches" Table 1's magnitude when ours / paper lies in [1/f, f] with this f:
 #: a factor 2 keeps the order of magnitude (Table 1 spans 0.072–0.173, a factor 2.4) while
@@ -57,12 +57,10 @@ REACH_FACTOR = 2.0
 #: :func:`wmrcore.maps.c4.at_bound`).
 AT_EDGE = 0.95
 
-#: The tie rule of the grid: the package's (1 %, 1 mm RMS, 95 % interval).
-TIE_RULE = _paired.TieRule()
-
-#: A cell's Table 1 status (:meth:`GridCell.table1_status`).
+#: A cell's Table 1 status (:meth:`GridCell.table1_status`): the ordering's verdict words
+#: are the engine's.
 TABLE1_STATUSES: tuple[str, ...] = ("not reachable", *(f"reachable, ordering {o}" for o in (
-    Outcome.REPRODUCED, Outcome.INDISTINGUISHABLE_HERE, Outcome.NOT_REPRODUCED)))
+    Outcome.REPRODUCED, Outcome.UNDECIDED_HERE, Outcome.NOT_REPRODUCED)))
 
 #: The plants of the grid: display key → spec (a plant name, or ``{"plant": name, **opts}``).
 PLANTS: dict[str, str | dict[str, Any]] = {
@@ -145,7 +143,7 @@ def _check_reach(f: float) -> float:
 
 def table1_verdict(minima: Mapping[str, float], *, duration: float,
                    reach_factor: float = REACH_FACTOR,
-                   rule: _paired.TieRule = TIE_RULE) -> dict[str, Any] | None:
+                   rule: IntervalRule | None = None) -> dict[str, Any] | None:
     """Table 1 beside one cell's minima: magnitudes reachable? ordering C3 < C2 < C1?
 
     Parameters
@@ -153,17 +151,20 @@ def table1_verdict(minima: Mapping[str, float], *, duration: float,
     minima : mapping
         ``{controller: minimum CΦ}``; must hold C1, C2 and C3 (else None is returned).
     duration : float
-        ``tf`` of the cost [s] (the tie rule's RMS floor: RMS = sqrt(2 CΦ / tf)).
+        ``tf`` of the cost [s] (the rule's RMS floor: RMS = sqrt(2 CΦ / tf)).
     reach_factor : float
         A minimum reaches Table 1's value when ours / paper ∈ [1/f, f] (f > 1).
+    rule : IntervalRule, optional
+        Default: the criteria's (:func:`wmrcore.claims.live_rule`).
 
     Returns
     -------
     dict or None
         ``ratios`` {c: ours / paper}, ``reachable`` {c: bool}, ``all_reachable``,
-        ``ordering``: :data:`ORDERING_WORDS` of the engine's verdict on the chain;
-        ``comparisons``: the two :class:`~wmrcore.paired.Comparison` as dicts.
+        ``ordering``: the engine's verdict word (an :class:`~wmrcore.outcome.Outcome`) on
+        the chain; ``comparisons``: the two :class:`~wmrcore.outcome.Comparison` as dicts.
     """
+    rule = live_rule() if rule is None else rule
     reach_factor = _check_reach(reach_factor)
     order = _paper.INTERPOLATION[::-1]                       # ("C3", "C2", "C1")
     if not all(c in minima for c in order):
@@ -171,22 +172,9 @@ def table1_verdict(minima: Mapping[str, float], *, duration: float,
     t1 = _paper.table1()
     ratios = {c: float(minima[c]) / float(t1.cost[c]) for c in order}
     reach = {c: bool(1.0 / reach_factor <= r <= reach_factor) for c, r in ratios.items()}
-    comps = [_paired.compare([minima[a]], [minima[b]], a=a, b=b, duration=duration,
-                             rule=rule) for a, b in zip(order, order[1:], strict=False)]
+    verdict, comps = rule.chain({c: [minima[c]] for c in order}, order, duration=duration)
     return {"ratios": ratios, "reachable": reach, "all_reachable": all(reach.values()),
-            "ordering": _chain(comps, rule), "comparisons": [c.as_dict() for c in comps]}
-
-
-#: How ``map_mce_grid.json`` words the engine's verdict (:meth:`wmrcore.paired.TieRule.verdict`)
-#: on the chain C3 < C2 < C1 and on "the lowest minimum is lowest", and back (ORDERING_OUTCOME).
-ORDERING_WORDS = {Outcome.REPRODUCED: "holds", Outcome.NOT_REPRODUCED: "fails",
-                  Outcome.INDISTINGUISHABLE_HERE: "indistinguishable"}
-LOWEST_WORDS = {Outcome.REPRODUCED: "yes", Outcome.INDISTINGUISHABLE_HERE: "tie"}
-ORDERING_OUTCOME = {w: o for o, w in ORDERING_WORDS.items()}
-
-
-def _chain(comps: Sequence[_paired.Comparison], rule: _paired.TieRule) -> str:
-    return ORDERING_WORDS[rule.verdict([c.outcome for c in comps], strict=True)]
+            "ordering": verdict, "comparisons": [c.as_dict() for c in comps]}
 
 
 @dataclass
@@ -201,14 +189,18 @@ class GridCell:
         ``{controller: {"cost", "trial", "gains", "at_edge", "median"}}`` (``at_edge``:
         gain names above :data:`AT_EDGE` of their upper bound).
     verdicts : list of dict
-        :class:`~wmrcore.paired.Comparison` of the minima, every pair ``(b, a)`` with ``a``
-        first (no interval); ``paired``: over all trials, where the gain draws are shared.
+        :class:`~wmrcore.outcome.Comparison` of the minima, every pair ``(b, a)`` with
+        ``a`` first (no interval); ``paired``: over all trials, where the gain draws are
+        shared.
     paired : list of dict
-    lowest, lowest_verdict : str
-        The controller with the smallest minimum; :data:`LOWEST_WORDS` of
-        :func:`wmrcore.paired.lowest` of it on the minima.
-    tied : list of str
-        Controllers indistinguishable from ``lowest`` under the tie rule.
+    lowest : str
+        The controller with the smallest minimum.
+    lowest_verdict : str
+        The engine's verdict (an :class:`~wmrcore.outcome.Outcome` word) on "``lowest``
+        is the lowest" (:meth:`~wmrcore.outcome.IntervalRule.lowest` on the minima):
+        reproduced, or not reproduced when another minimum is equal to it.
+    equal : list of str
+        Controllers whose minimum the rule finds equal to ``lowest``'s.
     table1 : dict or None
         :func:`table1_verdict` on the minima, and ``ordering_paired``: the same chain
         over all trials (paired, with intervals).
@@ -221,8 +213,13 @@ class GridCell:
     paired: list[dict[str, Any]]
     lowest: str
     lowest_verdict: str
-    tied: list[str]
+    equal: list[str]
     table1: dict[str, Any] | None
+
+    @property
+    def lowest_decided(self) -> bool:
+        """One controller's minimum is the lowest, every other decided above it."""
+        return Outcome(self.lowest_verdict) == Outcome.REPRODUCED
 
     def min_cost(self, controller: str) -> float:
         """The controller's minimum CΦ in this cell."""
@@ -242,8 +239,7 @@ class GridCell:
         t1 = self.table1
         if not t1 or not t1["all_reachable"]:
             return TABLE1_STATUSES[0]
-        return {"holds": TABLE1_STATUSES[1], "fails": TABLE1_STATUSES[3]}.get(
-            t1["ordering"], TABLE1_STATUSES[2])
+        return f"reachable, ordering {Outcome(t1['ordering'])}"
 
     def as_dict(self) -> dict[str, Any]:
         return store.to_jsonable(asdict(self))
@@ -251,7 +247,7 @@ class GridCell:
 
 @dataclass
 class MCEGrid:
-    """The MCE minima and verdicts over start pose × plant.
+    """The MCE minima and their comparisons over start pose × plant.
 
     Attributes
     ----------
@@ -288,7 +284,7 @@ class MCEGrid:
                 t1 = cell.table1["ratios"].get(c) if cell.table1 else None
                 out.append({"pose": p, "plant": q, "controller": c, "cost": float(m["cost"]),
                             "trial": int(m["trial"]), **m["gains"], "table1_ratio": t1,
-                            "lowest": c == cell.lowest, "tie_with_lowest": c in cell.tied})
+                            "lowest": c == cell.lowest, "equal_to_lowest": c in cell.equal})
         return out
 
     def to_json(self) -> dict[str, Any]:
@@ -312,7 +308,7 @@ class MCEGrid:
                    dict(obj.get("params", {})))
 
 
-def _cell(res: _mce.MCEResult, pose: str, plant: str, tf: float, rule: _paired.TieRule,
+def _cell(res: _mce.MCEResult, pose: str, plant: str, tf: float, rule: IntervalRule,
           reach_factor: float) -> GridCell:
     ctrls = res.controllers
     minima = {}
@@ -324,31 +320,30 @@ def _cell(res: _mce.MCEResult, pose: str, plant: str, tf: float, rule: _paired.T
                      "at_edge": [g for g, h in zip(res.gain_names[c], high, strict=True)
                                  if gains[g] > AT_EDGE * h],
                      "median": float(np.median(res.costs[c]))}
-    kw = {"duration": tf, "rule": rule}
     verdicts, paired = [], {}
     for a, b in itertools.combinations(ctrls, 2):
-        verdicts.append(_paired.compare([minima[b]["cost"]], [minima[a]["cost"]], a=b, b=a,
-                                        **kw).as_dict())
+        verdicts.append(rule.compare([minima[b]["cost"]], [minima[a]["cost"]], a=b, b=a,
+                                     duration=tf).as_dict())
         if res.gains[a].shape == res.gains[b].shape and np.array_equal(res.gains[a],
                                                                        res.gains[b]):
             # the same gain draws: trial i of a and of b is a pair
-            paired[(b, a)] = _paired.compare(res.costs[b], res.costs[a], a=b, b=a, **kw)
+            paired[(b, a)] = rule.compare(res.costs[b], res.costs[a], a=b, b=a, duration=tf)
     values = {c: [minima[c]["cost"]] for c in ctrls}
     low = min(ctrls, key=lambda c: minima[c]["cost"])
     if len(ctrls) > 1:
-        verdict, comps = _paired.lowest(values, low, **kw)
-        lv = LOWEST_WORDS[verdict]
-        tied = [c.b for c in comps if c.outcome == Relation.INDISTINGUISHABLE]
+        verdict, comps = rule.lowest(values, low, duration=tf)
+        equal = [c.b for c in comps if c.relation == Relation.EQUAL]
     else:
-        lv, tied = "yes", []
+        verdict, equal = Outcome.REPRODUCED, []
     t1 = table1_verdict({c: minima[c]["cost"] for c in ctrls}, duration=tf,
                         reach_factor=reach_factor, rule=rule)
     if t1 is not None:
         order = _paper.INTERPOLATION[::-1]
         chain = [paired.get(ab) for ab in zip(order, order[1:], strict=False)]
-        t1["ordering_paired"] = None if None in chain else _chain(chain, rule)
+        t1["ordering_paired"] = (None if None in chain else
+                                 combine([c.relation for c in chain], want=Relation.LOWER))
     return GridCell(pose, plant, minima, verdicts, [c.as_dict() for c in paired.values()],
-                    low, lv, tied, t1)
+                    low, verdict, equal, t1)
 
 
 def mce_grid(poses: Mapping[str, Sequence[float]] | None = None,
@@ -357,7 +352,7 @@ def mce_grid(poses: Mapping[str, Sequence[float]] | None = None,
              seed: int = 1, executor: Any = None, *, reference: Any = "sinusoid",
              T: float = 0.1, tf: float = 60.0, bounds: Mapping[str, Any] | None = None,
              chunk_size: int = _mce.DEFAULT_CHUNK, reach_factor: float = REACH_FACTOR,
-             rule: _paired.TieRule = TIE_RULE, progress: bool | None = None
+             rule: IntervalRule | None = None, progress: bool | None = None
              ) -> MCEGrid:
     """One MCE (:func:`wmrcore.mce.run`) per (start pose, plant) cell, with verdicts.
 
@@ -380,8 +375,8 @@ def mce_grid(poses: Mapping[str, Sequence[float]] | None = None,
         sinusoid, 0.1 s, 60 s).
     reach_factor : float
         See :func:`table1_verdict`.
-    rule : TieRule
-        The tie rule (1 %, 1 mm, 95 %).
+    rule : IntervalRule, optional
+        Default: the criteria's (:func:`wmrcore.claims.live_rule`: 1 %, 1 mm, 95 %).
 
     Returns
     -------
@@ -406,6 +401,7 @@ def mce_grid(poses: Mapping[str, Sequence[float]] | None = None,
                          f"{', '.join(CONTROLLER_NAMES)}, got {list(ctrls)}")
     tf = check_positive("tf", tf)
     reach_factor = _check_reach(reach_factor)
+    rule = live_rule() if rule is None else rule
     # shared settings (n_trials, seed, T, bounds ...): the first mce.run checks them first
     kw = {"n_trials": n_trials, "seed": seed, "reference": reference, "T": T, "tf": tf,
           "bounds": bounds, "chunk_size": chunk_size, "progress": progress}
@@ -421,7 +417,7 @@ def mce_grid(poses: Mapping[str, Sequence[float]] | None = None,
     params.update({"grid": "MCE over start pose x plant (wmrcore.maps.mce_grid)",
                    "poses": {k: list(v) for k, v in P.items()},
                    "plants": {k: {"plant": n, **o} for k, (n, o) in Q.items()},
-                   "tie_rule": rule.as_dict(), "reach_factor": reach_factor,
+                   "interval_rule": rule.as_dict(), "reach_factor": reach_factor,
                    "at_edge": AT_EDGE, "chunk_size": chunk_size,
                    "table1": {c: float(v) for c, v in _paper.table1().cost.items()}})
     return MCEGrid(ctrls, P, store.to_jsonable(params["plants"]), cells,

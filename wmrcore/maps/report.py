@@ -8,8 +8,9 @@ from typing import Any
 
 import numpy as np
 
-from .. import paired, paper
-from ..outcome import Outcome
+from .. import paper
+from ..claims.versions import live_rule
+from ..outcome import Outcome, Relation
 from ..reporting import cell as cell_
 from ..reporting import markdown_table, stable
 from .limit_cycle import (
@@ -19,7 +20,7 @@ from .limit_cycle import (
     StabilityMap,
     rot_key,
 )
-from .mce_grid import ORDERING_OUTCOME, GridCell, MCEGrid
+from .mce_grid import GridCell, MCEGrid
 
 __all__ = ["limit_cycle_markdown", "table1_table", "mce_minima_table", "c4_markdown",
            "classifier_gap", "onset_rows"]
@@ -117,11 +118,10 @@ def _boundary_paragraphs(maps: Mapping[str, StabilityMap], primary: str,
                    for mp in maps.values() if ra in mp.rot_accel)
 
     all_stable = [ra for ra in rot_sorted if _all_stable(ra)]
-    rule, tf = paired.IntervalRule(), float(m.params["tf"])
+    rule, tf = live_rule(), float(m.params["tf"])
     chain = ctrls[::-1]                                   # the paper's C3 < C2 < C1
-    judged = {k: rule.verdict([paired.compare(
-        [cell[(a, k)]["cost"]], [cell[(b, k)]["cost"]], a=a, b=b, duration=tf,
-        rule=rule).outcome for a, b in zip(chain, chain[1:], strict=False)]) for k in keys}
+    judged = {k: rule.chain({c: [cell[(c, k)]["cost"]] for c in chain}, chain,
+                            duration=tf)[0] for k in keys}
     parts.append(
         "Every grid point of every map is stable at "
         + (", ".join(_rk(ra) for ra in all_stable) if all_stable else "no rotational limit")
@@ -277,9 +277,9 @@ def _cost_text(v: float) -> str:
 
 
 def _lowest_cell(cell: GridCell) -> str:
-    if cell.lowest_verdict == "yes":
+    if cell.lowest_decided:
         return cell.lowest
-    return f"tie: {cell.lowest} ~ {', '.join(cell.tied)}"
+    return f"{Relation.EQUAL}: {', '.join([cell.lowest, *cell.equal])}"
 
 
 def _table1_cell(cell: GridCell) -> str:
@@ -311,10 +311,11 @@ def mce_grid_markdown(grid: MCEGrid) -> str:
 
     Says in which cells Table 1's magnitudes are reachable (each of C1–C3's minima within
     the grid's reach factor of Table 1's value) and whether Table 1's ordering
-    C3 < C2 < C1 then holds under the tie rule; every number from ``grid``.
+    C3 < C2 < C1 is then reproduced under the criteria's interval rule; every number and
+    every verdict word from ``grid`` (the words are the engine's).
     """
     prm = grid.params
-    rule = prm.get("tie_rule", {})
+    rule = prm.get("interval_rule", {})
     f = float(prm.get("reach_factor", 2.0))
     t1 = prm.get("table1", {})
     cells = list(grid.cells.values())
@@ -324,33 +325,35 @@ def mce_grid_markdown(grid: MCEGrid) -> str:
         f"{prm.get('seed')}, the same gain draws in every cell (C1–C3 share theirs, trial "
         f"by trial); the {prm.get('reference', {}).get('name', 'reference')} reference, "
         f"T = {prm.get('T')} s, tf = {prm.get('tf')} s; {len(grid.poses)} start poses × "
-        f"{len(grid.plants)} plants ({', '.join(grid.plants)}). A difference of two minima "
-        f"counts when it is at least {100 * rule.get('rel_min', 0.01):g} % and "
-        f"{1000 * rule.get('floor_rms', 0.001):g} mm of RMS error (one MCE per cell: no "
-        "interval).\n\n" + mce_grid_table(grid).rstrip("\n")]
+        f"{len(grid.plants)} plants ({', '.join(grid.plants)}). Two minima are equal when "
+        f"their difference lies within the margin, the larger of "
+        f"{100 * rule.get('rel_min', 0.01):g} % and the cost of "
+        f"{1000 * rule.get('floor_rms', 0.001):g} mm of RMS error (the criteria's interval "
+        "rule; one MCE per cell: no interval, the point difference decides).\n\n"
+        + mce_grid_table(grid).rstrip("\n")]
     if with_t1:
         reach = [c for c in with_t1 if c.table1["all_reachable"]]
         parts.append(
             f"Table 1's magnitudes — each of C1, C2, C3's minima within a factor {f:g} of "
             + ", ".join(f"{t1[c]:g}" for c in paper.INTERPOLATION if c in t1)
             + f" — are reachable in {len(reach)} of {len(with_t1)} cells: {_where(reach)}.")
-        R, N, T = (Outcome.REPRODUCED, Outcome.NOT_REPRODUCED,
-                   Outcome.INDISTINGUISHABLE_HERE)
+        R, N, U = Outcome.REPRODUCED, Outcome.NOT_REPRODUCED, Outcome.UNDECIDED_HERE
 
         def tally(cs, key="ordering"):
-            n = {o: sum(ORDERING_OUTCOME[c.table1[key]] == o for c in cs) for o in (R, N, T)}
-            return f"{R} in {n[R]}, {N} in {n[N]} and {T} in {n[T]}"
+            n = {o: sum(Outcome(c.table1[key]) == o for c in cs) for o in (R, N, U)}
+            return f"{R} in {n[R]}, {N} in {n[N]} and {U} in {n[U]}"
 
         if reach:
-            txt = ["There the engine's verdict on C3 < C2 < C1 (tie rule) is " + tally(reach)]
+            txt = ["There the engine's verdict on C3 < C2 < C1 (interval rule) is "
+                   + tally(reach)]
             for c in reach:
                 comps = "; ".join(f"{v['a']} against {v['b']}: {v['reason']}"
                                   for v in c.table1["comparisons"])
                 txt.append(f"{c.pose} on {c.plant} (C1 / C2 / C3 = "
                            + " / ".join(stable(c.min_cost(k)) for k in paper.INTERPOLATION)
-                           + f", ordering {ORDERING_OUTCOME[c.table1['ordering']]}) — {comps}")
+                           + f", ordering {Outcome(c.table1['ordering'])}) — {comps}")
             parts.append(". ".join(txt) + ".")
-        holds = [c for c in with_t1 if ORDERING_OUTCOME[c.table1["ordering"]] == R]
+        holds = [c for c in with_t1 if Outcome(c.table1["ordering"]) == R]
         parts.append(
             f"Over the whole grid the minima stand as C3 < C2 < C1 (both steps decided) in "
             f"{len(holds)} of {len(with_t1)} cells ({_where(holds)}); over all "
@@ -362,12 +365,13 @@ def mce_grid_markdown(grid: MCEGrid) -> str:
                 "box, with its 95 % interval — a statement about the box, not the minima) "
                 "the verdict on C3 < C2 < C1 is " + tally(pk, "ordering_paired")
                 + f" of {len(pk)} cells.")
-    decided = [c for c in cells if c.lowest_verdict == "yes"]
+    decided = [c for c in cells if c.lowest_decided]
     parts.append(
-        f"One controller is lowest under the tie rule in {len(decided)} of {len(cells)} "
-        "cells (" + ("; ".join(f"{c.lowest} at {c.pose} on {c.plant}" for c in decided)
-                     or "none") + "); in the others the lowest minimum is indistinguishable "
-        "from at least one other controller's.")
+        f"One controller is lowest under the interval rule in {len(decided)} of "
+        f"{len(cells)} cells (" + ("; ".join(f"{c.lowest} at {c.pose} on {c.plant}"
+                                             for c in decided) or "none")
+        + "); in the others the lowest minimum is equal to at least one other "
+        "controller's.")
     if with_t1:
         edge = [c for c in with_t1 for k in paper.INTERPOLATION if c.minima[k]["at_edge"]]
         count: dict[str, int] = {}

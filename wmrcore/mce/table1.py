@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from .. import paired
 from .. import paper as _paper
+from ..outcome import IntervalRule
 from ..reporting import markdown_table
 from .experiment import MCEResult
 from .theorem1 import failure_probability, sample_size
@@ -74,35 +74,32 @@ def table1_markdown(comparison: Sequence[Mapping[str, Any]]) -> str:
 PAPER_ORDER: tuple[str, ...] = ("C3", "C2", "C1")
 
 
-def minima_ordering(result: MCEResult, rule: paired.IntervalRule | None = None
+def minima_ordering(result: MCEResult, rule: IntervalRule | None = None
                     ) -> dict[str, Any]:
     """The ordering of one MCE's minima, and the engine's verdict on the paper's
     C3 < C2 < C1 in this one run.
 
-    The minima of one run (one seed) are compared by the interval rule of criteria v3
-    (:class:`wmrcore.paired.IntervalRule`: one value each, so the point difference against
-    the margin of 1 % or 1 mm RMS); the claims chapter judges the ordering over repeated
-    MCEs (claim ``mce_ordering``, :mod:`wmrcore.claims`).
+    The minima of one run (one seed) are compared by the interval rule of the criteria
+    (:meth:`wmrcore.outcome.IntervalRule.chain`: one value each, so the point difference
+    against the margin of 1 % or 1 mm RMS); the claims chapter judges the ordering over
+    repeated MCEs (claim ``mce_ordering``, :mod:`wmrcore.claims`).
 
     Returns
     -------
     dict
         ``order``: every controller of ``result``, lowest minimum first (descriptive);
         ``interpolation``: C1–C3 in that order; ``comparisons``: C3 vs C2 and C2 vs C1
-        (:class:`~wmrcore.paired.Comparison`); ``verdict``: the rule's
+        (:class:`~wmrcore.outcome.Comparison`); ``verdict``: the rule's
         :class:`~wmrcore.outcome.Outcome` on the chain, ``None`` if ``result`` lacks one
         of C1–C3.
     """
-    rule = rule or paired.IntervalRule()
+    rule = rule or IntervalRule()
     order = sorted(result.controllers, key=result.min_cost)
     sub = [c for c in order if c in PAPER_ORDER]
     verdict, comps = None, []
     if len(sub) == len(PAPER_ORDER):
-        tf = float(result.params["tf"])
-        comps = [paired.compare([result.min_cost(a)], [result.min_cost(b)], a=a, b=b,
-                                duration=tf, rule=rule)
-                 for a, b in zip(PAPER_ORDER, PAPER_ORDER[1:], strict=False)]
-        verdict = rule.verdict([c.outcome for c in comps])
+        verdict, comps = rule.chain({c: [result.min_cost(c)] for c in PAPER_ORDER},
+                                    PAPER_ORDER, duration=float(result.params["tf"]))
     return {"order": order, "interpolation": sub, "comparisons": comps, "verdict": verdict}
 
 
@@ -147,7 +144,7 @@ def findings_markdown(result: MCEResult, paper: Mapping[str, Any],
     if o["verdict"] is not None:
         lines.append(f"- The paper's {' < '.join(PAPER_ORDER)}, judged in this one run by the "
                      "interval rule of the claims (margin: 1 % or 1 mm RMS): "
-                     + "; ".join(f"{c.a} vs {c.b} {c.outcome}" for c in o["comparisons"])
+                     + "; ".join(f"{c.a} vs {c.b} {c.relation}" for c in o["comparisons"])
                      + f" — {o['verdict']} in this run (over repeated MCEs: chapter "
                      "*What reproduced*, claim *MCE ordering*).")
     return "\n".join(lines) + "\n"

@@ -13,6 +13,7 @@ from .. import paper
 from ..maps.limit_cycle import LABELS, MCEMinima, StabilityMap, rot_key
 from ..maps.mce_grid import TABLE1_STATUSES, GridCell, MCEGrid
 from ..maps.report import onset_rows as onset
+from ..outcome import Relation
 from .style import CONTROLLER_MARKERS, controller_color, legend_below, new_figure
 
 __all__ = ["LABEL_STYLE", "STIFFNESS_FACTOR", "plot_stability_maps", "plot_onset",
@@ -183,7 +184,7 @@ TABLE1_STATUS_STYLE: dict[str, str] = dict(zip(
 
 
 def _lowest_text(cell: GridCell) -> str:
-    return cell.lowest if cell.lowest_verdict == "yes" else "tie"
+    return cell.lowest if cell.lowest_decided else str(Relation.EQUAL)
 
 
 def plot_mce_grid_minima(grid: MCEGrid):
@@ -191,8 +192,8 @@ def plot_mce_grid_minima(grid: MCEGrid):
 
     Markers: each controller's minimum CΦ; dashed lines: Table 1's minima of C1–C3;
     grey band: within the grid's reach factor of Table 1's range.  Above each pose:
-    the lowest controller, or "tie" when it is indistinguishable from another under the
-    tie rule.
+    the lowest controller, or "equal" when another's minimum is equal to it under the
+    criteria's interval rule (the engine's word).
     """
     poses, plants = list(grid.poses), list(grid.plants)
     t1 = grid.params.get("table1", {})
@@ -225,7 +226,7 @@ def plot_mce_grid_minima(grid: MCEGrid):
         ax.set_ylim(lo, hi)
         ax.set_xticks(range(len(poses)), poses, rotation=60, ha="right", fontsize=8)
         ax.set_xlim(-0.6, len(poses) - 0.4)
-        ax.set_title(f"plant: {q}\n(lowest minimum, or tie)", fontsize=9, pad=16)
+        ax.set_title(f"plant: {q}\n(lowest minimum, or equal)", fontsize=9, pad=16)
         ax.set_xlabel("start pose (x [m], y [m], ψ [rad])")
         if k == 0:
             ax.set_ylabel("MCE minimum CΦ [m²·s]")
@@ -236,7 +237,7 @@ def plot_mce_grid_minima(grid: MCEGrid):
 def plot_mce_grid_table1(grid: MCEGrid):
     """Table 1 beside each cell: colour = status (reachable? ordering C3 < C2 < C1?).
 
-    Text per cell: the lowest controller (or "tie" with the tied ones) and the ratios of
+    Text per cell: the lowest controller (or "equal" with the equal ones) and the ratios of
     C1, C2, C3's minima to Table 1's.
     """
     poses, plants = list(grid.poses), list(grid.plants)
@@ -248,8 +249,8 @@ def plot_mce_grid_table1(grid: MCEGrid):
             cell = grid.cell(p, q)
             st = cell.table1_status()
             ax.add_patch(_rect((k - 0.5, j - 0.5), TABLE1_STATUS_STYLE[st]))
-            head = (f"lowest {cell.lowest}" if cell.lowest_verdict == "yes"
-                    else f"tie: {cell.lowest} ~ {' '.join(cell.tied)}")
+            head = (f"lowest {cell.lowest}" if cell.lowest_decided
+                    else f"{Relation.EQUAL}: {' '.join([cell.lowest, *cell.equal])}")
             txt = head
             if cell.table1:
                 r = cell.table1["ratios"]
@@ -266,7 +267,7 @@ def plot_mce_grid_table1(grid: MCEGrid):
     f = float(grid.params.get("reach_factor", 2.0))
     legend_below(fig, handles, list(TABLE1_STATUS_STYLE), ncol=2, title_fontsize=9,
                  title=f"Table 1's C1–C3 minima within a factor {f:g}, and C3 < C2 < C1 "
-                 "under the tie rule")
+                 "under the interval rule")
     return fig, ax
 
 
