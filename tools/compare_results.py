@@ -14,9 +14,9 @@ missing on one side counts as a difference), 0 otherwise.
 ``--numbers`` adds, for every result file (CSV or JSON) that differs, a table of the
 numbers that moved — one row per (file, quantity): how many values changed and the
 worst relative difference — and lists every changed text value, marking those under a
-``verdict`` or ``outcome`` key (a verdict that moved).  ``--notebooks`` compares the
-printed summaries (the ``# NBVAL_CHECK_OUTPUT`` cells) of two folders of executed
-notebooks line by line.  Exit 1 then only when a verdict, a text value, a printed line
+``verdict``, ``outcome`` or ``relation`` key (a verdict that moved).  ``--notebooks``
+compares the printed summaries (the ``# NBVAL_CHECK_OUTPUT`` cells) of two folders of
+executed notebooks line by line.  Exit 1 then only when a verdict, a text value, a printed line
 or the structure of a file moved (numbers in the last bits are the expected change of a
 commit that changes how a quantity is summed).
 """
@@ -74,7 +74,7 @@ def compare(base: Path, after: Path, ignore: Sequence[str] = VOLATILE
     return [(n, compare_file(base / n, after / n, ignore)) for n in names]
 
 
-VERDICT_KEYS = ("verdict", "outcome")
+VERDICT_KEYS = ("verdict", "outcome", "relation")
 
 
 def _leaves(obj: Any, path: str = "") -> list[tuple[str, Any]]:
