@@ -117,7 +117,7 @@ def test_deciding_cell_is_the_nearest_that_moves_the_verdict():
 def test_changes_and_tables_link_each_claim_to_its_cell():
     res = _result(TABLE, OAT)
     primary = {"a": R, "b": R, "c": U}
-    assert rep.changes(res, primary) == [{"id": "b", "primary": R, "physics": N}]
+    assert rep.changes(res, primary) == [{"id": "b", "primary": R, "physics": N, "note": ""}]
     md = rep.study_markdown(res, primary, registry={"criteria_v3": {"claims": []}})
     labels = re.findall(r"^:name: (physics-cell-[a-z0-9-]+)$", md, flags=re.M)
     assert md.count("```{table} Cell ") == 6
@@ -129,6 +129,23 @@ def test_changes_and_tables_link_each_claim_to_its_cell():
     assert col.count("changes") == 1 and col.count("| same") == 2
     lines = rep.summary_lines(res, primary)
     assert lines[-1] == "changes against the primary robot: b reproduced -> not reproduced"
+
+
+def test_a_verdict_judged_before_an_erratum_says_so():
+    """A study judged before an erratum of the criteria (no 'errata' key, or without the
+    erratum's id) marks the claims of the kinds the erratum changed: their difference from
+    the primary robot is the erratum's, not the robot's, until the study is recomputed."""
+    res = _result(TABLE, OAT)
+    reg = {"criteria_v3": {"claims": [{"id": "b", "kind": "ratio_band"},
+                                      {"id": "a", "kind": "lowest"}],
+                           "errata": [{"id": "v3.1", "applies_to": ["ratio_band"]}]}}
+    assert rep.stale(res, reg) == {"b": "v3.1"}
+    assert rep.stale({**res, "errata": ["v3.1"]}, reg) == {}
+    committed = ph.stored_study()
+    if "v3.1" not in committed.get("errata", []):
+        assert rep.stale(committed)["curvature_c4_vs_c3"] == "v3.1"
+        col = rep.compact_column(committed)["curvature_c4_vs_c3"]
+        assert col.endswith("; physics judged before erratum v3.1")
 
 
 def test_figure_has_a_row_per_claim_and_a_column_per_cell():

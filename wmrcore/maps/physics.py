@@ -269,7 +269,8 @@ def study(grid: Mapping[str, Any], gains: Mapping[str, Any], *, ensemble: int,
     -------
     dict
         ``{"claims": [...], "grid": …, "nominal": key, "cells": [run_cell(...), …],
-        "ensemble", "robot_track", "settings"}`` — JSON-ready.
+        "ensemble", "errata", "robot_track", "settings"}`` — JSON-ready; ``errata``: the
+        ids of the criteria's errata in force when the cells were judged.
     """
     ensemble = check_int_at_least("ensemble", ensemble, 2)
     n_workers = check_int_at_least("n_workers", n_workers, 1)
@@ -284,8 +285,10 @@ def study(grid: Mapping[str, Any], gains: Mapping[str, Any], *, ensemble: int,
         with cf.ProcessPoolExecutor(max_workers=n_workers) as pool:
             results = list(progress(pool.map(_run_cell_kw, [(c, kw) for c in todo]),
                                     total=len(todo), desc="physics cells"))
+    errata = [e["id"] for e in load_version("v3").section.get("errata", [])]
     return {"claims": list(decl["claims"]), "grid": dict(grid), "nominal": todo[0].key,
-            "cells": results, "ensemble": ensemble, "robot_track": robot_track(),
+            "cells": results, "ensemble": ensemble, "errata": errata,
+            "robot_track": robot_track(),
             "settings": {"T": T, "tf": tf, "radii": list(radii), "speed": speed,
                          "base": dict(base or {}), "seeds": dict(SEEDS)}}
 

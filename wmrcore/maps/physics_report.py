@@ -9,6 +9,7 @@ The functions::
 
     primary_on(results, claims)       the v3 verdicts of the claims on the primary robot
     changes(result, primary)          the claims whose nominal physics verdict differs
+    stale(result)                     claims judged before an erratum of the criteria
     study_markdown(result, primary)   the maps chapter's tables and one section per cell
     claims_column_markdown(...)       the claims chapter's table "on the physics robot"
     compact_column(result)            the compact verdict table's column of the same
@@ -28,7 +29,7 @@ from ..reporting import cell as cell_
 from ..reporting import markdown_table
 from .physics import deciding_cell
 
-__all__ = ["primary_on", "changes", "study_markdown", "claims_column_markdown",
+__all__ = ["primary_on", "changes", "stale", "study_markdown", "claims_column_markdown",
            "compact_column", "COMPACT_HEADER", "label",
            "summary_lines", "axes_text", "size_text"]
 
@@ -48,11 +49,38 @@ def _shorts(registry: Mapping[str, Any] | None = None) -> dict[str, str]:
     return {c["id"]: c["short"] for c in reg["criteria_v3"]["claims"]}
 
 
+def stale(result: Mapping[str, Any], registry: Mapping[str, Any] | None = None
+          ) -> dict[str, str]:
+    """``{claim id: erratum id}``: the study's claims whose kind an erratum of criteria v3
+    changed after the study was judged (an erratum not among the study's ``errata``; a
+    study without that key predates every erratum).  Their physics verdicts are the
+    criteria's words before the erratum, and differ from the primary robot's for that
+    reason alone until the study is recomputed."""
+    reg = registry if registry is not None else paper.claims_registry()
+    sec = reg["criteria_v3"]
+    kinds = {c["id"]: c["kind"] for c in sec["claims"]}
+    done = set(result.get("errata", []))
+    out: dict[str, str] = {}
+    for e in sec.get("errata", []):
+        if e["id"] not in done:
+            for i in result["claims"]:
+                if kinds.get(i) in e.get("applies_to", ()):
+                    out.setdefault(i, e["id"])
+    return out
+
+
+def _stale_note(result: Mapping[str, Any], claim: str) -> str:
+    e = stale(result).get(claim)
+    return "" if e is None else f"physics judged before erratum {e}"
+
+
 def changes(result: Mapping[str, Any], primary: Mapping[str, str]) -> list[dict[str, str]]:
     """Claims whose nominal physics verdict differs from the primary robot's:
-    ``[{"id", "primary", "physics"}]`` in the declaration's order."""
+    ``[{"id", "primary", "physics", "note"}]`` in the declaration's order (``note``: why,
+    when the physics verdict predates an erratum, :func:`stale`; else "")."""
     nom = result["cells"][0]["verdicts"]
-    return [{"id": i, "primary": primary.get(i, "missing"), "physics": nom[i]["verdict"]}
+    return [{"id": i, "primary": primary.get(i, "missing"), "physics": nom[i]["verdict"],
+             "note": _stale_note(result, i)}
             for i in result["claims"] if primary.get(i) != nom[i]["verdict"]]
 
 
@@ -111,8 +139,8 @@ def study_markdown(result: Mapping[str, Any], primary: Mapping[str, str],
     if ch:
         lines += ["Claims whose verdict on the physics robot (nominal cell) differs from the "
                   "primary robot's: " + "; ".join(
-                      f"{shorts.get(c['id'], c['id'])} ({c['primary']} → {c['physics']})"
-                      for c in ch) + ".", ""]
+                      f"{shorts.get(c['id'], c['id'])} ({c['primary']} → {c['physics']}"
+                      + (f"; {c['note']}" if c["note"] else "") + ")" for c in ch) + ".", ""]
     else:
         lines += ["No claim's verdict on the physics robot (nominal cell) differs from the "
                   "primary robot's.", ""]
@@ -143,8 +171,10 @@ def claims_column_markdown(result: Mapping[str, Any], primary: Mapping[str, str]
     for i in result["claims"]:
         d = deciding_cell(result, i)
         p = primary.get(i, "missing")
+        note = _stale_note(result, i)
         rows.append([cell_(shorts.get(i, i)), p, d["nominal_verdict"],
-                     "same" if p == d["nominal_verdict"] else "changes",
+                     "same" if p == d["nominal_verdict"] else
+                     "changes" + (f" ({note})" if note else ""),
                      f"{_link(d['cell'])} ({d['verdict']}; {d['holds_in']} of {d['of']} "
                      "cells give the nominal verdict)"])
     return (f"Physics robot: {size_text(result)}.\n\n"
@@ -165,8 +195,9 @@ def compact_column(result: Mapping[str, Any]) -> dict[str, str]:
         d = deciding_cell(result, i)
         how = (f"moves to {d['verdict']} at {_link(d['cell'])}" if d["moves"]
                else f"no cell moves it ({_link(d['cell'])})")
+        note = _stale_note(result, i)
         out[i] = (f"**{d['nominal_verdict']}** — {d['holds_in']} of {d['of']} cells; "
-                  f"{how}")
+                  f"{how}" + (f"; {note}" if note else ""))
     return out
 
 
@@ -178,7 +209,8 @@ def summary_lines(result: Mapping[str, Any], primary: Mapping[str, str]) -> list
             f"{i} {c['verdicts'][i]['verdict']}" for i in result["claims"]))
     ch = changes(result, primary)
     out.append("changes against the primary robot: " + (
-        "; ".join(f"{c['id']} {c['primary']} -> {c['physics']}" for c in ch) or "none"))
+        "; ".join(f"{c['id']} {c['primary']} -> {c['physics']}"
+                  + (f" ({c['note']})" if c["note"] else "") for c in ch) or "none"))
     return out
 
 
