@@ -98,8 +98,8 @@ CONDITIONAL_WRITES = {"claims": {"mce_seeds.json"}}
 
 #: Library calls that read another notebook's result, and the files they read.
 def _claims_inputs() -> set[str]:
-    """Every ``inputs`` list of the evaluated criteria versions (v2, v3; v1 is a frozen
-    record and reads nothing)."""
+    """Every ``inputs`` list of the evaluated criteria version (v3; v1 and v2 are frozen
+    records and read nothing)."""
     found: set[str] = set()
 
     def walk(o):
@@ -113,7 +113,7 @@ def _claims_inputs() -> set[str]:
                 walk(v)
 
     reg = json.loads((paths.PAPER_DATA / "claims.json").read_text(encoding="utf-8"))
-    walk([reg["criteria_v2"], reg["criteria_v3"]])
+    walk(reg["criteria_v3"])
     return found
 
 
@@ -122,7 +122,6 @@ READERS = {
     "mce_gains": {"mce_best.json"},
     "comparison_gains": {"mce_best.json"},    # studies
     "evaluate": _claims_inputs,               # CriteriaVersion.evaluate: every claim's inputs
-    "evaluate_v2": _claims_inputs,
 }
 
 
