@@ -333,8 +333,8 @@ def _cell(res: _mce.MCEResult, pose: str, plant: str, tf: float, rule: IntervalR
     if len(ctrls) > 1:
         verdict, comps = rule.lowest(values, low, duration=tf)
         equal = [c.b for c in comps if c.relation == Relation.EQUAL]
-    else:
-        verdict, equal = Outcome.REPRODUCED, []
+    else:                                   # one controller: the engine's vacuous verdict
+        verdict, equal = rule.standing(values, duration=tf).outcome, []
     t1 = table1_verdict({c: minima[c]["cost"] for c in ctrls}, duration=tf,
                         reach_factor=reach_factor, rule=rule)
     if t1 is not None:
