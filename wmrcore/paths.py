@@ -31,7 +31,8 @@ from pathlib import Path
 from typing import Any
 
 __all__ = ["REPO_ROOT", "DATA", "PAPER_DATA", "RESULTS", "FIGURES", "GENERATED", "BOOK",
-           "NOTEBOOKS",
+           "NOTEBOOKS", "REFERENCE_FOLDERS", "in_checkout", "workspace", "runs_dir",
+           "reference_folder",
            "Outputs", "outputs", "reference_results", "InputRecord", "resolved_inputs",
            "input_record", "clear_resolved_inputs"]
 
@@ -45,6 +46,52 @@ RESULTS = DATA / "results"
 NOTEBOOKS = REPO_ROOT / "notebooks"
 
 ENV_VAR = "WMR_OUTPUT_DIR"
+
+#: The folders of the reference run and of the repository's sources: nothing but the
+#: reference run (``reproduce``, ``reproduce --in-place``) writes into them.
+REFERENCE_FOLDERS: tuple[Path, ...] = (RESULTS, FIGURES, GENERATED, BOOK, DATA, NOTEBOOKS,
+                                       REPO_ROOT / "wmrcore", REPO_ROOT / "tests")
+
+
+def in_checkout() -> bool:
+    """True when the package runs from a clone of the repository (``make setup``'s
+    editable install), False in an installed package (``pip install wmrcore``)."""
+    return (REPO_ROOT / "pyproject.toml").is_file() and NOTEBOOKS.is_dir()
+
+
+def workspace() -> Path:
+    """Where the command line's relative paths start: the repository root in a clone,
+    else the working directory."""
+    return REPO_ROOT if in_checkout() else Path.cwd()
+
+
+def runs_dir() -> Path:
+    """The folder of runs that are not the reference (``runs/`` of :func:`workspace`;
+    not committed)."""
+    return workspace() / "runs"
+
+
+def reference_folder(path: str | os.PathLike[str]) -> Path | None:
+    """The reference or source folder that holds ``path`` (or is it), else None.
+
+    Inside a clone every folder but ``runs/`` counts: a reference or source folder of
+    :data:`REFERENCE_FOLDERS` is returned as such, any other place in the repository as
+    the repository root (a run written there would spread over the tracked tree).  Always
+    None outside a clone, and under ``runs/``.
+    """
+    if not in_checkout():
+        return None
+    p, root = Path(path).resolve(), REPO_ROOT.resolve()
+    if p != root and root not in p.parents:
+        return None
+    runs = (root / "runs").resolve()
+    if p == runs or runs in p.parents:
+        return None
+    for ref in REFERENCE_FOLDERS:
+        r = ref.resolve()
+        if p == r or r in p.parents:
+            return ref
+    return REPO_ROOT
 
 #: Where a resolved input came from (:meth:`Outputs.input`).
 SOURCES = ("run", "reference", "missing")

@@ -9,12 +9,22 @@ speed ``u_ref = |ṗ_ref|`` — everything the six controllers of the paper need
 The paper (Sections 5.1 and 5.2) gives only the start points of its trajectories; the
 amplitude, period and speed are open and chosen here (see the book's chapter
 "Errata and assumptions").
+
+**Your own trajectory.**  Subclass :class:`Reference` and implement its public hook
+:meth:`Reference.evaluate` (a frozen dataclass, as the built-in ones are), or wrap a plain
+function ``fn(t, **params) -> (x, y, ẋ, ẏ, ẍ, ÿ)`` with :func:`custom` — the book's
+chapter "Test your own controller" has a worked example.  Where only text can name it
+(``simulate --reference``), it is ``module:attr`` or ``path/to/file.py:attr``
+(:func:`wmrcore.usercode.reference`).
 """
 
 from __future__ import annotations
 
+import inspect
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -28,7 +38,10 @@ __all__ = [
     "circle",
     "figure_eight",
     "line",
+    "custom",
+    "FunctionReference",
     "get",
+    "build",
     "NAMES",
 ]
 
@@ -81,7 +94,9 @@ _FIELDS = ("t", "x", "y", "dx", "dy", "ddx", "ddy", "psi", "dpsi", "speed")
 class Reference:
     """An analytic reference trajectory.
 
-    Subclasses implement :meth:`_eval`, returning position, velocity and acceleration.
+    Subclasses implement the public hook :meth:`evaluate` (position, velocity and
+    acceleration at given times); :meth:`sample` derives the heading, turn rate and speed
+    from them.  :func:`custom` wraps a plain function instead.
 
     Attributes
     ----------
@@ -101,8 +116,24 @@ class Reference:
         """The parameters that define this reference (for provenance records)."""
         return {k: v for k, v in self.__dict__.items()}
 
-    def _eval(self, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
-        raise NotImplementedError
+    def evaluate(self, t: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+        """Position, velocity and acceleration at the times ``t`` — the hook a reference of
+        your own implements.
+
+        Parameters
+        ----------
+        t : numpy.ndarray
+            Times [s], any shape (a 0-d array for one time).
+
+        Returns
+        -------
+        tuple of six numpy.ndarray
+            ``(x, y, ẋ, ẏ, ẍ, ÿ)`` [m, m/s, m/s²], each of the shape of ``t`` (or a scalar,
+            broadcast to it): the derivatives analytic, not differenced — the controllers
+            use them as the feedforward of eq. 2 and Table 2.
+        """
+        raise NotImplementedError(f"{type(self).__name__} must implement evaluate(t) -> "
+                                  "(x, y, dx, dy, ddx, ddy)")
 
     def sample(self, t: ArrayLike) -> RefSample:
         """Sample the reference at time(s) ``t``.
@@ -119,7 +150,7 @@ class Reference:
         """
         tt = check_finite_array("t", t)
         x, y, dx, dy, ddx, ddy = (np.broadcast_to(a, tt.shape).astype(float)
-                                  for a in self._eval(tt))
+                                  for a in self.evaluate(tt))
         psi = np.arctan2(dy, dx)
         if psi.ndim == 1 and psi.size > 1:
             psi = np.unwrap(psi)
@@ -140,7 +171,7 @@ class Sinusoid(Reference):
     period: float = 30.0
     name: str = field(init=False, default="sinusoid")
 
-    def _eval(self, t):
+    def evaluate(self, t):
         w = 2.0 * math.pi / self.period
         s, c = np.sin(w * t), np.cos(w * t)
         return (self.x0 + self.vx * t, self.y0 + self.amplitude * s,
@@ -163,7 +194,7 @@ class Circle(Reference):
         """One full lap, ``2πR/speed`` [s]."""
         return 2.0 * math.pi * self.radius / self.speed
 
-    def _eval(self, t):
+    def evaluate(self, t):
         cx, cy = self.center
         phi0 = math.atan2(self.start[1] - cy, self.start[0] - cx)
         w = self.speed / self.radius
@@ -187,7 +218,7 @@ class FigureEight(Reference):
     def duration(self) -> float:
         return float(self.period)
 
-    def _eval(self, t):
+    def evaluate(self, t):
         w = 2.0 * math.pi / self.period
         a = self.size
         s, c = np.sin(w * t), np.cos(w * t)
@@ -205,7 +236,7 @@ class Line(Reference):
     speed: float = 0.2
     name: str = field(init=False, default="line")
 
-    def _eval(self, t):
+    def evaluate(self, t):
         ch, sh = math.cos(self.heading), math.sin(self.heading)
         z = np.zeros_like(t)
         return (self.start[0] + self.speed * ch * t, self.start[1] + self.speed * sh * t,
@@ -310,11 +341,110 @@ def line(start: tuple[float, float] = (0.0, 0.0), heading: float = 0.0,
                 speed=check_positive("speed", speed))
 
 
+@dataclass(frozen=True)
+class FunctionReference(Reference):
+    """A reference given by ``fn(t, **params) -> (x, y, ẋ, ẏ, ẍ, ÿ)`` (:func:`custom`)."""
+
+    fn: Callable[..., tuple[Any, ...]] = field(default=None, repr=False)  # type: ignore[assignment]
+    keywords: tuple[tuple[str, Any], ...] = ()
+    natural_duration: float | None = None
+    name: str = "custom"
+
+    @property
+    def duration(self) -> float | None:
+        return self.natural_duration
+
+    def params(self) -> dict[str, object]:
+        """The function's qualified name and keywords (for provenance records)."""
+        fn = self.fn
+        return {"function": f"{getattr(fn, '__module__', '?')}."
+                            f"{getattr(fn, '__qualname__', repr(fn))}",
+                **dict(self.keywords), "duration": self.natural_duration}
+
+    def evaluate(self, t):
+        out = self.fn(t, **dict(self.keywords))
+        if not isinstance(out, tuple) or len(out) != 6:
+            raise ValueError(f"reference {self.name!r}: the function must return a tuple "
+                             "(x, y, dx, dy, ddx, ddy)")
+        return out
+
+
+def custom(fn: Callable[..., tuple[Any, ...]], *, name: str = "custom",
+           duration: float | None = None, **params: Any) -> FunctionReference:
+    """A reference of your own from a function, without subclassing.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(t, **params) -> (x, y, ẋ, ẏ, ẍ, ÿ)``: position [m], velocity [m/s] and
+        acceleration [m/s²] at the times ``t`` (a numpy array), with analytic derivatives.
+    name : str
+        Its name in results and provenance records.
+    duration : float, optional
+        Its natural duration [s] (then ``simulate(..., tf=None)`` runs exactly that long).
+    **params
+        Keywords passed to ``fn`` (recorded with the result).
+
+    Returns
+    -------
+    FunctionReference
+
+    Raises
+    ------
+    ValueError
+        If ``fn`` is not callable, ``name`` is empty, ``duration`` is not ``> 0``, or ``fn``
+        does not return six finite arrays at ``t = 0`` and ``1`` s.
+    """
+    if not callable(fn):
+        raise ValueError(f"fn must be callable, got {type(fn).__name__}")
+    if not isinstance(name, str) or not name.strip():
+        raise ValueError(f"name must be a non-empty string, got {name!r}")
+    dur = None if duration is None else check_positive("duration", duration)
+    ref = FunctionReference(fn=fn, keywords=tuple(sorted(params.items())),
+                            natural_duration=dur, name=name.strip())
+    s = ref.sample(np.array([0.0, 1.0]))   # the function's output checked now
+    if not all(np.all(np.isfinite(getattr(s, f))) for f in _FIELDS):
+        raise ValueError(f"reference {ref.name!r}: the function returned a value that is not "
+                         "finite at t = 0 or 1 s")
+    return ref
+
+
 _FACTORIES = {"sinusoid": sinusoid, "circle": circle, "figure_eight": figure_eight, "line": line}
 NAMES: tuple[str, ...] = tuple(_FACTORIES)
 
 
+def build(factory: Callable[..., Any], what: str, params: Mapping[str, Any]) -> Any:
+    """``factory(**params)`` once its keywords are checked against its signature.
+
+    Raises
+    ------
+    ValueError
+        On an unknown keyword or a missing required one; the line names ``what`` and
+        lists the valid keywords.
+    """
+    sig = inspect.signature(factory).parameters.values()
+    names = [p.name for p in sig if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)]
+    required = [p.name for p in sig if p.name in names and p.default is p.empty]
+    takes_any = any(p.kind is p.VAR_KEYWORD for p in sig)
+    unknown = sorted(set(params) - set(names)) if not takes_any else []
+    if unknown:
+        raise ValueError(f"unknown parameter(s) {', '.join(unknown)} of reference {what}; "
+                         f"valid: {', '.join(names) or 'none'}")
+    missing = [n for n in required if n not in params]
+    if missing:
+        raise ValueError(f"reference {what} needs {', '.join(missing)} (valid parameters: "
+                         f"{', '.join(names)})")
+    return factory(**params)
+
+
 def get(name: str, **params: object) -> Reference:
-    """Build a reference by name ("sinusoid", "circle", "figure_eight", "line")."""
+    """Build a reference by name ("sinusoid", "circle", "figure_eight", "line").
+
+    Raises
+    ------
+    ValueError
+        On an unknown name, an unknown or missing parameter (the line lists the valid
+        ones), or a value the factory refuses.
+    """
     check_choice("reference", name, NAMES)
-    return _FACTORIES[name](**params)  # type: ignore[arg-type]
+    return build(_FACTORIES[name], name, params)

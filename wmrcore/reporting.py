@@ -5,6 +5,10 @@ GitHub pipe table (``| a | b |`` with a ``|---|`` rule under the header), cells 
 their column's width.  Cells are strings as the caller formatted them — numbers are never
 re-parsed or re-rounded here (``disable_numparse``).
 
+``tabulate`` is imported when a table is rendered, not with this module: the library's
+core (the controllers, the simulator, the MCE) imports this module and runs in a light
+install without the extra ``[book]``.
+
 Numbers inside sentences (the reasons given for a verdict) go through :func:`stable`: three
 significant digits, because the digits beyond differ between machines (book chapter
 Reproducibility) — the values in the result files keep their full precision.
@@ -16,7 +20,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from tabulate import tabulate
+from .errors import missing_extra
 
 __all__ = ["cell", "markdown_table", "text_table", "stable"]
 
@@ -73,6 +77,15 @@ def stable(x: float, sig: int = 3, *, sign: bool = False) -> str:
     return f"{plus}{r:.{decimals}f}"
 
 
+def _tabulate() -> Any:
+    """``tabulate.tabulate``, or an ``ImportError`` naming the extra that installs it."""
+    try:
+        from tabulate import tabulate
+    except ImportError as exc:
+        raise missing_extra("tabulate", "book", "rendering a table") from exc
+    return tabulate
+
+
 def cell(value: Any) -> str:
     """A value made safe for one Markdown table cell: ``|`` escaped, newlines to spaces."""
     return str(value).replace("|", "\\|").replace("\n", " ")
@@ -103,6 +116,7 @@ def markdown_table(header: Sequence[Any], rows: Sequence[Sequence[Any]],
     for i, r in enumerate(body):
         if len(r) != len(header):
             raise ValueError(f"row {i} has {len(r)} cells, the header {len(header)}")
+    tabulate = _tabulate()
     if align is None:
         return tabulate(body, headers=header, tablefmt="github", disable_numparse=True) + "\n"
     align = list(align)
@@ -119,5 +133,5 @@ def text_table(rows: Sequence[Sequence[Any]]) -> str:
     body = [[str(c) for c in r] for r in rows]
     if not body:
         return ""
-    text = tabulate(body, tablefmt="plain", disable_numparse=True, stralign="left")
+    text = _tabulate()(body, tablefmt="plain", disable_numparse=True, stralign="left")
     return "\n".join(ln.rstrip() for ln in text.splitlines()) + "\n"

@@ -11,13 +11,18 @@ from numpy.typing import ArrayLike
 
 from . import plants as _plants
 from . import references as _references
+from . import usercode
 from .controllers import Controller, parse_gains, resolve
 from .cost import CostAccumulator, point_errors
 from .results import SimulationResult
 from .seeds import TrialStreams
 from .validation import check_finite_array, check_positive
 
-__all__ = ["simulate", "make_rng", "check_commands", "resolve_reference"]
+__all__ = ["simulate", "make_rng", "check_commands", "resolve_reference", "check_horizon",
+           "DEFAULT_T"]
+
+#: The default sample time [s]: the Pioneer 3-AT's ARIA control cycle.
+DEFAULT_T = 0.1
 
 
 def make_rng(seed: int | np.random.Generator | None) -> np.random.Generator:
@@ -50,27 +55,52 @@ def check_commands(name: str, k: int, u, r, n: int):
     return np.asarray(u, dtype=float), np.asarray(r, dtype=float)
 
 
+def check_horizon(T: float, tf: float) -> tuple[float, float]:
+    """The run's sample time and duration, checked: ``T > 0`` and ``tf ≥ T`` (at least
+    one control period: eq. 23's integral needs two samples).
+
+    The pipeline calls it on a notebook's effective parameters (its defaults with a
+    parameter file's values over them) before any notebook runs
+    (:mod:`wmrcore.pipeline.params`).
+
+    Returns
+    -------
+    (float, float)
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter and its accepted range.
+    """
+    T = check_positive("T", T)
+    tf = check_positive("tf", tf)
+    if tf < T:
+        raise ValueError(f"tf must be >= T (accepted range [{T}, inf)), got {tf}")
+    return T, tf
+
+
 def resolve_reference(reference: Any) -> _references.Reference:
-    """A :class:`~wmrcore.references.Reference` from itself, a name, or a mapping with
-    a ``"name"`` and the reference's keyword arguments."""
+    """A :class:`~wmrcore.references.Reference` from itself, a name or spec
+    (``module:attr``, :func:`wmrcore.usercode.reference`), or a mapping with a ``"name"``
+    and the reference's keyword arguments (unknown ones refused, the valid ones listed)."""
     if isinstance(reference, _references.Reference):
         return reference
     if isinstance(reference, str):
-        return _references.get(reference)
+        return usercode.reference(reference)
     if isinstance(reference, Mapping):
         params = dict(reference)
         name = params.pop("name", None)
         if name is None:
             raise ValueError("a reference mapping needs a 'name' "
                              f"({', '.join(_references.NAMES)})")
-        return _references.get(name, **params)
+        return usercode.reference(name, **params)
     raise ValueError(f"reference must be a Reference, a name ({', '.join(_references.NAMES)}) "
                      f"or a mapping with a 'name', got {type(reference).__name__}")
 
 
 def simulate(controller: str | Controller, gains: ArrayLike | Mapping[str, ArrayLike],
              reference: Any = "sinusoid", plant: str | _plants.Plant = "kinematic",
-             T: float = 0.1, tf: float | None = 60.0, x0: ArrayLike = (0.0, 0.0, 0.0), *,
+             T: float = DEFAULT_T, tf: float | None = 60.0, x0: ArrayLike = (0.0, 0.0, 0.0), *,
              costs_only: bool = False, seed: int | np.random.Generator | None = None,
              controller_options: Mapping[str, Any] | None = None,
              **options: Any) -> SimulationResult:
@@ -82,15 +112,23 @@ def simulate(controller: str | Controller, gains: ArrayLike | Mapping[str, Array
     Parameters
     ----------
     controller : str or Controller
-        "C1" … "C6" or a :class:`~wmrcore.controllers.Controller` instance (it is
-        deep-copied; the instance passed is never modified).
+        "C1" … "C6", a :class:`~wmrcore.controllers.Controller` instance (it is
+        deep-copied; the instance passed is never modified), or one of your own named
+        ``module:Class`` / ``path/to/file.py:Class`` (:func:`wmrcore.usercode.controller`).
     gains : sequence, (N, k) array, or mapping
         One gain set or ``N`` sets (see :func:`~wmrcore.controllers.parse_gains`); every
         gain ``> 0``.
     reference : Reference, str or mapping
-        The trajectory (default: the paper's sinusoid, :func:`wmrcore.references.sinusoid`).
+        The trajectory (default: the paper's sinusoid, :func:`wmrcore.references.sinusoid`);
+        a name, a spec ``module:attr`` of your own, or ``{"name": ..., **keywords}``.
     plant : str or Plant
-        "kinematic" (eq. 1, exact arc), "mobilesim" or "pioneer".
+        **Default "kinematic"**: the ideal unicycle of eq. 1 (exact arc), no limits, the
+        controller sees the true pose.  Also "mobilesim" (the P3-AT firmware's velocity
+        and acceleration limits on eq. 1, as the authors' MobileSim — the plant of the
+        MCE and the command line's default), "pioneer" (the Carelli-group dynamic model;
+        odometry and the EKF only when ``odometry=True`` is among ``**options``) and
+        "mujoco" (a physics-engine P3-AT; the extra ``[physics]``).  See
+        :mod:`wmrcore.plants`.
     T : float
         Sample time [s], > 0 (the P3-AT's ARIA cycle is 0.1 s).
     tf : float or None
@@ -147,7 +185,7 @@ def simulate(controller: str | Controller, gains: ArrayLike | Mapping[str, Array
         controller=ctrl.name, gains=k, gain_names=ctrl.gain_names, t=t, cost=cost,
         cost_estimate=cost_est, cost_control_point=cost_pt, reference=rs, params=params,
         pose=rec.pose, estimate=rec.estimate if rec.estimate is not None else rec.pose,
-        covariance=rec.cov, commands=rec.cmd, velocity=rec.vel)
+        covariance=rec.cov, commands=rec.cmd, velocity=rec.vel, sensing=plant_obj.sensing())
 
 
 def _closed_loop(ctrl: Controller, plant: _plants.Plant, rs: Any, t: np.ndarray,
@@ -180,7 +218,9 @@ def _checked(controller: Any, gains: Any, reference: Any, T: float, tf: float | 
                         np.ndarray]:
     """The simulator's inputs checked (``ValueError`` naming the parameter) and resolved:
     controller (a deep copy), ``(N, k)`` gains, reference, ``T``, ``tf``, ``(N, 3)`` x0."""
-    ctrl = copy.deepcopy(resolve(controller, **dict(controller_options or {})))
+    opts = dict(controller_options or {})
+    ctrl = copy.deepcopy(usercode.controller(controller, **opts)
+                         if usercode.is_spec(controller) else resolve(controller, **opts))
     k = parse_gains(ctrl, gains)
     ref = resolve_reference(reference)
     T = check_positive("T", T)
@@ -188,9 +228,7 @@ def _checked(controller: Any, gains: Any, reference: Any, T: float, tf: float | 
         if ref.duration is None:
             raise ValueError(f"tf must be given for the open-ended reference {ref.name!r}")
         tf = ref.duration
-    tf = check_positive("tf", tf)
-    if tf < T:
-        raise ValueError(f"tf must be >= T (accepted range [{T}, inf)), got {tf}")
+    T, tf = check_horizon(T, tf)
     n = k.shape[0]
     x0a = check_finite_array("x0", x0)
     if x0a.shape == (3,):

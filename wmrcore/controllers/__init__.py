@@ -6,6 +6,10 @@ Use :func:`get` to build one by name::
     >>> c3 = controllers.get("C3")
     >>> c3.gain_names
     ('kx', 'ky', 'kpsi')
+
+A controller of your own is a :class:`Controller` subclass; where only text can name it
+(the command line, a rerun's parameter file) it is ``module:Class`` or
+``path/to/file.py:Class`` (:mod:`wmrcore.usercode`).
 """
 
 from __future__ import annotations
@@ -13,7 +17,6 @@ from __future__ import annotations
 from typing import Any
 
 from .. import paper as _paper
-from ..validation import check_choice
 from .base import Controller, Gain, parse_gains, robot_frame_errors
 from .comparison import FUZZY_RULES, Kanayama, Michalek, Resende
 from .interpolation import PSI_DOT_MODES, SPEED_FORMS, Interpolation, psi_ez
@@ -46,7 +49,9 @@ def get(name: str, **options: Any) -> Controller:
     ValueError
         On an unknown name or option.
     """
-    check_choice("controller", name, NAMES)
+    if name not in NAMES:
+        raise ValueError(f"unknown controller {name!r}; accepted: {', '.join(NAMES)} or "
+                         "(your own) module:Class or path/to/file.py:Class")
     try:
         if name in _paper.INTERPOLATION:
             return Interpolation(NAMES.index(name), **options)
@@ -56,7 +61,8 @@ def get(name: str, **options: Any) -> Controller:
 
 
 def resolve(controller: str | Controller, **options: Any) -> Controller:
-    """Return ``controller`` itself if it is a :class:`Controller`, else ``get(name)``."""
+    """Return ``controller`` itself if it is a :class:`Controller`, else ``get(name)``
+    (a controller named by ``module:Class`` is :func:`wmrcore.usercode.controller`'s)."""
     if isinstance(controller, Controller):
         if options:
             raise ValueError("controller options apply only to a controller given by name")

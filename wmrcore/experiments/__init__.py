@@ -33,7 +33,16 @@ from .costs import (
     read_cost_tables,
     write_experiment_costs,
 )
-from .gains import CONTROLLERS, PLACEHOLDER_GAINS, gainsets, mce_gains, mce_origin, table1_gains
+from .gains import (
+    CONTROLLERS,
+    PLACEHOLDER_GAINS,
+    gainsets,
+    mce_gains,
+    mce_origin,
+    named_gains,
+    parse_gain_set,
+    table1_gains,
+)
 from .headline import (
     RULE,
     HeadlinePick,
@@ -43,6 +52,7 @@ from .headline import (
     pick_headline,
 )
 from .report import (
+    check_duration,
     costs_markdown,
     curvature_costs_markdown,
     effort_markdown,
@@ -64,10 +74,10 @@ from .summary import CostSummary, ranking, runs_table, summaries, summarize
 __all__ = [
     "CONTROLLERS", "PLACEHOLDER_GAINS", "mce_origin", "RADII", "ENSEMBLE", "STEADY_START",
     "TUBE", "ODOMETRY_PLANTS",
-    "mce_gains", "table1_gains", "gainsets",
+    "mce_gains", "table1_gains", "gainsets", "named_gains", "parse_gain_set",
     "ExperimentRuns", "run_sinusoid", "run_curvature", "radius_key",
     "CostSummary", "summarize", "summaries", "ranking", "runs_table",
-    "costs_markdown", "curvature_costs_markdown",
+    "costs_markdown", "curvature_costs_markdown", "check_duration",
     "COLUMNS", "QUANTITIES", "Quantity", "Reading", "Run", "CostRow", "CostTable",
     "cost_file", "experiment_rows",
     "read_cost_table", "read_cost_tables", "write_experiment_costs", "steady_state_markdown",

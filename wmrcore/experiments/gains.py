@@ -12,10 +12,10 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from .. import paper, paths, store
-from ..controllers import NAMES, get
+from ..controllers import NAMES, Controller, get, parse_gains
 
 __all__ = ["CONTROLLERS", "PLACEHOLDER_GAINS", "mce_gains", "table1_gains", "gainsets",
-           "mce_origin"]
+           "mce_origin", "named_gains", "parse_gain_set"]
 
 CONTROLLERS: tuple[str, ...] = NAMES
 
@@ -58,6 +58,20 @@ def named_gains(names: Sequence[str], g: Any, who: str = "the controller"
     if len(vals) != len(names):
         raise ValueError(f"gains of {who} need {len(names)} values, got {vals}")
     return dict(zip(names, vals, strict=True))
+
+
+def parse_gain_set(controller: Controller, g: Any) -> dict[str, float]:
+    """One gain set of ``controller`` checked: :func:`named_gains`, then every gain finite
+    and ``> 0`` (:func:`wmrcore.controllers.parse_gains`).
+
+    Raises
+    ------
+    ValueError
+        Naming the controller and the gain.
+    """
+    named = named_gains(controller.gain_names, g, controller.name)
+    parse_gains(controller, named)
+    return named
 
 
 def _controller_entries(obj: Any) -> Mapping[str, Any]:
@@ -138,15 +152,67 @@ def table1_gains(path=None) -> dict[str, dict[str, float]]:
     return {c: dict(g) for c, g in t1.gains.items()}
 
 
-def gainsets(*, out: paths.Outputs | None = None, verbose: bool = True
+def gainsets(*, out: paths.Outputs | None = None, verbose: bool = True,
+             given: Mapping[str, Any] | None = None,
+             controllers: Sequence[Any] | None = None
              ) -> tuple[dict[str, dict[str, dict[str, float]]], dict[str, str]]:
     """Both gain sets: ``{"mce": {C1..C6: gains}, "table1": {C1..C3: gains}}`` and sources.
 
-    ``out``: resolve the MCE result as an input of this run (see :func:`mce_gains`).
+    Parameters
+    ----------
+    out : wmrcore.paths.Outputs, optional
+        Resolve the MCE result as an input of this run (see :func:`mce_gains`).
+    verbose : bool
+        Print a notice when placeholder gains stand in.
+    given : mapping, optional
+        The experiment notebooks' parameter ``gains``: ``{controller: gains}`` (a list in
+        the controller's declared order, or ``{name: value}``).  These controllers run
+        with the given gains **instead of** their MCE-tuned ones in the gain set
+        ``"mce"`` (the one the figures and claims read); ``sources["mce"]`` says so.
+        Default: none (the MCE's gains for all).
+    controllers : sequence of str or Controller, optional
+        The controllers of the run (:func:`wmrcore.usercode.selection`).  A controller of
+        your own takes its gains from ``given``, else from the MCE result under its label
+        (a rerun that also ran ``fig02-05_monte_carlo`` with it).
+
+    Raises
+    ------
+    ValueError
+        A ``given`` controller not in the run, gains that do not fit their controller, or
+        a controller of your own without gains.
     """
     mce, src = mce_gains(out=out, verbose=verbose)
-    return {"mce": mce, "table1": table1_gains()}, {"mce": src,
-                                                     "table1": "data/paper/table1.json"}
+    sources = {"mce": src, "table1": "data/paper/table1.json"}
+    ctrls = list(controllers) if controllers is not None else list(CONTROLLERS)
+    by_name = {c if isinstance(c, str) else c.name: c for c in ctrls}
+    given = dict(given or {})
+    unknown = sorted(set(given) - set(by_name))
+    if unknown:
+        raise ValueError(f"gains given for {', '.join(unknown)}, which the run does not have "
+                         f"(its controllers: {', '.join(by_name)})")
+    own = [n for n, c in by_name.items() if not isinstance(c, str)]
+    if own:
+        entries = _own_entries(out)
+        for n in own:
+            if n not in given and n not in entries:
+                raise ValueError(f"no gains for {n}: give them (gains: {{{n}: [...]}}, in the "
+                                 f"order {', '.join(by_name[n].gain_names)}) or run "
+                                 "fig02-05_monte_carlo with it in the same rerun")
+            if n not in given:
+                mce[n] = named_gains(by_name[n].gain_names, _entry_gains(entries[n]), n)
+    for n, g in given.items():
+        c = by_name[n]
+        names = get(c).gain_names if isinstance(c, str) else c.gain_names
+        mce[n] = named_gains(names, g, n)
+    if given:
+        sources["mce"] = f"{src}; given in the parameters: {', '.join(sorted(given))}"
+    return {"mce": mce, "table1": table1_gains()}, sources
+
+
+def _own_entries(out: paths.Outputs | None) -> Mapping[str, Any]:
+    """The MCE result's entries (every controller it holds, those of one's own too)."""
+    p, _ = (out or paths.outputs()).resolve_input("mce_best.json")
+    return _controller_entries(store.read_result_json(p)) if p.exists() else {}
 
 
 
@@ -156,9 +222,10 @@ def mce_origin(sources: dict[str, str]) -> str:
     ``sources`` as returned by :func:`gainsets`: ``"MCE result"`` when every controller's
     gains come from the MCE's result file, else what stood in for them.
     """
-    src = sources["mce"]
+    src, _, given = sources["mce"].partition("; given in the parameters: ")
+    note = f"; given in the parameters: {given}" if given else ""
     if src == "placeholder":
-        return "placeholder gains (no MCE result found)"
+        return "placeholder gains (no MCE result found)" + note
     if "(placeholder for" in src:
-        return "MCE result" + src[src.index(" (placeholder for"):]
-    return "MCE result"
+        return "MCE result" + src[src.index(" (placeholder for"):] + note
+    return "MCE result" + note

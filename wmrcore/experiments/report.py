@@ -5,13 +5,35 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+import math
+
 from .. import metrics
 from ..reporting import markdown_table
 from .costs import CostTable
+from .runner import STEADY_START
 from .summary import CostSummary, summaries
 
 __all__ = ["costs_markdown", "curvature_costs_markdown", "steady_state_markdown",
-           "effort_markdown"]
+           "effort_markdown", "check_duration"]
+
+
+def check_duration(duration: float, T: float, what: str = "tf") -> float:
+    """A run long enough for the steady-state and effort tables: its last sample at least
+    two periods past the window's start (``t_K ≥ STEADY_START + 2T``, ``K = ⌊tf/T⌋``, the
+    runs' own rule).  The pipeline calls it on a notebook's effective parameters before
+    any notebook runs.
+
+    Raises
+    ------
+    ValueError
+        Naming ``what`` and the shortest accepted duration.
+    """
+    need = STEADY_START + 2 * T
+    if not math.floor(duration / T + 1e-9) * T >= need:
+        raise ValueError(f"{what} must be >= {need:g} s (accepted range [{need:g}, inf)): the "
+                         f"tables' steady-state window starts at {STEADY_START:g} s and needs "
+                         f"two samples; got {duration:g} s")
+    return float(duration)
 
 
 def _fmt(v: float | None) -> str:

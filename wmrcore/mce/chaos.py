@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import store
+from ..controllers import Controller
 from .experiment import MCEResult, evaluate
 
 __all__ = ["PERTURBATION", "THRESHOLD", "chaotic_trials", "flag_result", "write_flags",
@@ -38,16 +39,16 @@ PERTURBATION = 1e-12
 THRESHOLD = 1e-6
 
 
-def chaotic_trials(controller: str, gains: NDArray[np.float64], costs: NDArray[np.float64],
-                   *, x0: Sequence[float] = (0.0, 0.0, 0.0),
+def chaotic_trials(controller: str | Controller, gains: NDArray[np.float64],
+                   costs: NDArray[np.float64], *, x0: Sequence[float] = (0.0, 0.0, 0.0),
                    perturbation: float = PERTURBATION, threshold: float = THRESHOLD,
                    **sim: Any) -> NDArray[np.bool_]:
     """Flag the trials whose cost a start nudge of ``perturbation`` moves.
 
     Parameters
     ----------
-    controller : str
-        Controller name.
+    controller : str or Controller
+        Controller name, or a controller of your own.
     gains : numpy.ndarray, shape (N, k)
         The trials' gains.
     costs : numpy.ndarray, shape (N,)
@@ -85,20 +86,25 @@ def chaotic_trials(controller: str, gains: NDArray[np.float64], costs: NDArray[n
 
 
 def flag_result(result: MCEResult, *, perturbation: float = PERTURBATION,
-                threshold: float = THRESHOLD, chunk_size: int | None = None
+                threshold: float = THRESHOLD, chunk_size: int | None = None,
+                instances: Mapping[str, Controller] | None = None
                 ) -> dict[str, NDArray[np.bool_]]:
-    """:func:`chaotic_trials` for every controller (given by name) of an MCE, with the
-    MCE's own settings (``result.params``: reference, plant and its options, T, tf, x0,
-    seed, each controller's options)."""
+    """:func:`chaotic_trials` for every controller of an MCE, with the MCE's own settings
+    (``result.params``: reference, plant and its options, T, tf, x0, seed, each
+    controller's options).  A paper controller is rebuilt by name; one of your own is
+    taken from ``instances`` (``{name: Controller}``, e.g. the non-string entries of
+    :func:`wmrcore.usercode.selection`)."""
     p = result.params
     sim = {"reference": p["reference"], "plant": p["plant"], "T": p["T"], "tf": p["tf"],
            "seed": p["seed"], **dict(p.get("plant_options", {}))}
     if chunk_size is not None:
         sim["chunk_size"] = chunk_size
     given = p.get("controller_options_given", {})
-    return {c: chaotic_trials(c, result.gains[c], result.costs[c], x0=p["x0"],
+    own = dict(instances or {})
+    return {c: chaotic_trials(own.get(c, c), result.gains[c], result.costs[c], x0=p["x0"],
                               perturbation=perturbation, threshold=threshold,
-                              controller_options=given.get(c) or None, **sim)
+                              controller_options=(given.get(c) or None) if c not in own
+                              else None, **sim)
             for c in result.controllers}
 
 

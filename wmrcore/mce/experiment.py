@@ -39,8 +39,10 @@ from .. import store
 from ..controllers import NAMES as CONTROLLER_NAMES
 from ..controllers import Controller
 from ..progress import progress as _progress
-from ..simulate import resolve_reference, simulate
-from ..validation import check_finite_array, check_int_at_least, check_positive
+from ..simulate import check_horizon, resolve_reference, simulate
+from ..usercode import FORMS, is_spec
+from ..usercode import controller as load_controller
+from ..validation import check_finite_array, check_int_at_least
 from .sampling import controller_instance, draw_gains, gain_seed, resolve_bounds
 from .theorem1 import N_PAPER
 
@@ -78,10 +80,7 @@ def _sim_kwargs(reference, plant, T, tf, x0, plant_options) -> dict[str, Any]:
 
 def _check_sim(reference, plant, T, tf, x0, plant_options) -> tuple[Any, float, float, Any]:
     ref = resolve_reference(reference)
-    T = check_positive("T", T)
-    tf = check_positive("tf", tf)
-    if tf < T:
-        raise ValueError(f"tf must be >= T (accepted range [{T}, inf)), got {tf}")
+    T, tf = check_horizon(T, tf)
     x0a = check_finite_array("x0", x0, (3,))
     _plants.make(plant, **plant_options)
     return ref, T, tf, tuple(float(v) for v in x0a)
@@ -170,9 +169,38 @@ class MCEResult:
         return int(np.nanargmin(self.costs[controller]))
 
     def min_cost(self, controller: str) -> float:
+        """The lowest cost CΦ (eq. 23) among ``controller``'s trials: the MCE's estimate of
+        its optimum (Section 4.2; Theorem 1, eq. 20, bounds the probability that a
+        fraction ε of the gain box does better).
+
+        Parameters
+        ----------
+        controller : str
+            A controller of :attr:`controllers`.
+
+        Returns
+        -------
+        float
+            ``costs[controller][best_trial(controller)]`` (NaN trials ignored).
+        """
         return float(self.costs[controller][self.best_trial(controller)])
 
     def best_gains(self, controller: str) -> dict[str, float]:
+        """The gains of ``controller``'s lowest-cost trial (:meth:`best_trial`): the
+        "MCE-tuned" gains the experiments of Section 5 run with (Table 1 of the paper
+        prints the same quantity for C1–C3).
+
+        Parameters
+        ----------
+        controller : str
+            A controller of :attr:`controllers`.
+
+        Returns
+        -------
+        dict
+            ``{gain name: value}`` in the controller's declared order
+            (:attr:`gain_names`), plain floats.
+        """
         i = self.best_trial(controller)
         return dict(zip(self.gain_names[controller], map(float, self.gains[controller][i]),
                         strict=True))
@@ -264,9 +292,10 @@ def run(controllers: Sequence[str | Controller] = _paper.INTERPOLATION, n_trials
     Parameters
     ----------
     controllers : sequence of str or Controller
-        Controller names ("C1" … "C6") or user :class:`~wmrcore.controllers.Controller`
-        instances (keyed by their ``name`` in the result); each is tuned within its own
-        declared bounds.
+        Controller names ("C1" … "C6"), user :class:`~wmrcore.controllers.Controller`
+        instances or specs ``module:Class`` / ``path/to/file.py:Class``
+        (:func:`wmrcore.usercode.controller`), keyed by their ``name`` in the result; each is
+        tuned within its own declared bounds.
     n_trials : int
         Trials ``N`` per controller, ≥ 1 (the paper: 1,000; eq. 20 needs 656).
     seed : int
@@ -339,14 +368,14 @@ def _named(controllers: Any) -> tuple[tuple[str, ...], dict[str, Controller]]:
     user instances by name."""
     if isinstance(controllers, (str, Controller)):
         controllers = (controllers,)
-    given = tuple(controllers)
+    given = tuple(load_controller(c) if is_spec(c) else c for c in controllers)
     if not given:
         raise ValueError("controllers must name at least one controller")
     for c in given:
         if not isinstance(c, Controller) and (not isinstance(c, str)
                                               or c not in CONTROLLER_NAMES):
             raise ValueError(f"unknown controller {c!r}; accepted: {', '.join(CONTROLLER_NAMES)}"
-                             " or a Controller instance")
+                             f", a Controller instance or {FORMS}")
     instances = {c.name: c for c in given if isinstance(c, Controller)}
     names = tuple(c.name if isinstance(c, Controller) else c for c in given)
     if len(set(names)) != len(names):

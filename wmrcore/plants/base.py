@@ -38,6 +38,26 @@ class Plant:
         """Parameters of this plant (for provenance records)."""
         return {}
 
+    def sensing(self) -> str:
+        """What the controller acts on, in words (for output lines and tables).
+
+        Returns
+        -------
+        str
+            ``"true pose"`` on a plant without estimation (:attr:`estimates` False);
+            otherwise the sensors and the estimator, e.g. ``"wheel odometry, EKF"``,
+            ``"wheel odometry + gyro, EKF"`` or ``"wheel odometry, dead reckoning"`` (read
+            from the attributes ``gyro``, ``fix`` and ``use_ekf`` where the plant has
+            them).
+        """
+        if not self.estimates:
+            return "true pose"
+        sensors = ["wheel odometry"]
+        sensors += [label for attr, label in (("gyro", "gyro"), ("fix", "position fix"))
+                    if getattr(self, attr, None) is not None]
+        estimator = "EKF" if getattr(self, "use_ekf", False) else "dead reckoning"
+        return f"{' + '.join(sensors)}, {estimator}"
+
     def reset(self, x0: NDArray[np.float64], T: float, rng: np.random.Generator) -> None:
         raise NotImplementedError
 

@@ -101,6 +101,10 @@ class Delayed(Plant):
             raise AttributeError(name)
         return getattr(self.inner, name)
 
+    def sensing(self) -> str:
+        """The wrapped plant's :meth:`~wmrcore.plants.base.Plant.sensing`."""
+        return self.inner.sensing()
+
     def params(self) -> dict[str, Any]:
         return {**self.inner.params(), "latency": self.latency,
                 "latency_rule": "command of sample k applied at sample k + latency; zero "

@@ -37,6 +37,8 @@ from functools import lru_cache
 from importlib import resources
 from typing import Any
 
+from ..errors import missing_extra
+
 __all__ = ["DATA_FILE", "load", "geometry", "chi_closed_form", "mjcf", "build",
            "WHEELS", "import_mujoco"]
 
@@ -61,9 +63,8 @@ def import_mujoco() -> Any:
     """Import :mod:`mujoco`, or raise an ``ImportError`` that says how to install it."""
     try:
         import mujoco
-    except ImportError as exc:  # pragma: no cover - mujoco is pinned in environment.txt
-        raise ImportError("plant='mujoco' needs the mujoco package (pinned in "
-                          "environment.txt; `make setup` installs it)") from exc
+    except ImportError as exc:  # mujoco is the extra [physics] (pinned in environment.txt)
+        raise missing_extra("mujoco", "physics", "plant='mujoco'") from exc
     return mujoco
 
 

@@ -132,6 +132,7 @@ class MujocoPlant(Plant):
                  acceleration_limits: bool = True,
                  odometry: bool | Mapping[str, Any] | None = None, ekf: bool | None = None,
                  initial_covariance: ArrayLike | None = None, threads: int = 1) -> None:
+        mujoco_model.import_mujoco()   # refused here, before any work, without the extra
         data = mujoco_model.load()
         geo = mujoco_model.geometry()
         self.friction = check_positive(

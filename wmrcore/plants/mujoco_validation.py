@@ -26,8 +26,9 @@ from ..reporting import markdown_table
 from ..validation import check_grid_keys, check_nonempty_list, check_positive
 from . import make, mujoco_model
 
-__all__ = ["check_grid", "TurnResult", "steady_turns", "straight_run", "step_study", "CHI_HEADER",
-           "STEP_HEADER", "chi_markdown", "step_markdown", "summary_markdown"]
+__all__ = ["check_grid", "check_window", "TurnResult", "steady_turns", "straight_run",
+           "step_study", "CHI_HEADER", "STEP_HEADER", "chi_markdown", "step_markdown",
+           "summary_markdown"]
 
 #: Columns of the χ table (:meth:`TurnResult.rows`).
 CHI_HEADER: tuple[str, ...] = ("speed_m_s", "radius_m", "chi_measured", "chi_predicted",
@@ -60,6 +61,23 @@ class TurnResult:
                                              self.contacts_min, strict=True)]
 
 
+def check_window(duration: float, window: float) -> tuple[float, float]:
+    """A steady turn's duration and the final window measured, checked: both ``> 0`` and
+    ``window < duration`` (the pipeline calls it on a notebook's effective parameters
+    before any notebook runs).
+
+    Raises
+    ------
+    ValueError
+        Naming the parameter and its accepted range.
+    """
+    duration = check_positive("duration", duration)
+    window = check_positive("window", window)
+    if window >= duration:
+        raise ValueError(f"window must be < duration = {duration} s, got {window}")
+    return duration, window
+
+
 def steady_turns(speeds: Any, radii: Any, duration: float = 8.0, window: float = 4.0,
                  T: float = 0.1, **options: Any) -> TurnResult:
     """χ measured in steady turns over ``speeds × radii`` (one batch of trials).
@@ -81,10 +99,7 @@ def steady_turns(speeds: Any, radii: Any, duration: float = 8.0, window: float =
     """
     v = np.array([check_positive("speed", s) for s in np.atleast_1d(speeds)], dtype=float)
     rho = np.array([check_positive("radius", s) for s in np.atleast_1d(radii)], dtype=float)
-    duration = check_positive("duration", duration)
-    window = check_positive("window", window)
-    if window >= duration:
-        raise ValueError(f"window must be < duration = {duration} s, got {window}")
+    duration, window = check_window(duration, window)
     V, P = (a.ravel() for a in np.meshgrid(v, rho, indexing="ij"))
     r_cmd = V / P
     plant = make("mujoco", **options)
