@@ -25,12 +25,15 @@ def test_simulate_json_equals_a_direct_call():
     assert p.returncode == 0, p.stderr
     assert p.stderr == ""
     out = json.loads(p.stdout)
-    want = simulate("C3", (1.06, 1.12, 1.95), "sinusoid", tf=60.0).summary()
+    # the command line's default plant is the MCE's (mobilesim), stated in the output
+    want = simulate("C3", (1.06, 1.12, 1.95), "sinusoid", plant="mobilesim",
+                    tf=60.0).summary()
     for key, value in want.items():
         assert out[key] == value, key
     assert out["gains"] == {"kx": 1.06, "ky": 1.12, "kpsi": 1.95}
     assert out["reference"]["name"] == "sinusoid"
-    assert out["steps"] == 600 and out["T"] == 0.1 and out["plant"] == "kinematic"
+    assert out["steps"] == 600 and out["T"] == 0.1 and out["plant"] == "mobilesim"
+    assert out["sensing"] == "true pose" and "cost_estimate" not in out
 
 
 def test_simulate_options_are_passed_through():
@@ -78,7 +81,14 @@ def test_simulate_text_output():
     (["simulate", "--controller", "C1", "--gains", "1", "1", "1", "--reference", "circle",
       "--reference-param", "radius"], "KEY=VALUE"),
     (["simulate", "--controller", "C1", "--gains", "1", "1", "1", "--reference", "circle",
-      "--reference-param", "colour=3"], "reference-param"),
+      "--reference-param", "colour=3"], "unknown parameter(s) colour of reference circle; "
+     "valid: radius, start, speed, center"),
+    (["simulate", "--controller", "C1", "--gains", "1", "1", "1", "--reference", "circle"],
+     "reference circle needs radius"),
+    (["simulate", "--controller", "nomod:PPose", "--gains", "1"], "no module named 'nomod'"),
+    (["simulate", "--controller", "/nonexistent/mine.py:PPose", "--gains", "1"],
+     "no such file"),
+    (["simulate", "--controller", "C1", "--gains", "kx=1", "2", "3"], "not both"),
     (["simulate", "--controller", "C5", "--gains", "1", "1", "--psi-dot", "difference"],
      "--psi-dot"),
     (["simulate", "--controller", "C1", "--gains", "1", "1", "1", "--psi-dot", "central"],

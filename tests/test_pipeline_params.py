@@ -24,8 +24,9 @@ REG = default_registry()
     ("seed: true\n", "parameter seed: got True"),
     ("tf: .nan\n", "parameter tf: got nan; accepted: a finite number > 0"),
     ("T: .inf\n", "parameter T: got inf"),
-    ("controllers: [C1, C9]\n", "parameter controllers: got ['C1', 'C9']; accepted: a "
-     "non-empty list of distinct controllers among C1, C2, C3, C4, C5, C6"),
+    ("controllers: [C1, C9]\n", "parameter controllers (notebook fig02-05_monte_carlo): got "
+     "['C1', 'C9']; accepted: a non-empty list of distinct controllers (C1, C2, C3, C4, C5, "
+     "C6, or your own: module:Class or path/to/file.py:Class)"),
     ("controllers: [C1, C1]\n", "parameter controllers"),
     ("controller: C7\n", "parameter controller: got 'C7'; accepted: one of C1, C2, C3"),
     ("plant: tank\n", "parameter plant: got 'tank'; accepted: one of kinematic, mobilesim, "
@@ -39,7 +40,18 @@ REG = default_registry()
     ("colour: 3\n", "parameter colour of"),
     ("n_trial: 3\n", "did you mean n_trials"),
     ("output_dir: /tmp/x\n", "parameter output_dir"),
-    ("tf: 0.05\nT: 0.1\n", "parameter tf: got 0.05; accepted: a number >= T"),
+    ("tf: 0.05\nT: 0.1\n", "tf must be >= T (accepted range [0.1, inf)), got 0.05"),
+    # only one of the two in the file: the other is the notebook's default (or, in a
+    # notebook without a T parameter, the library's sample time)
+    ("tf: 0.05\n", "parameters tf (notebook robot_model): tf = 0.05 (the file's); tf must "
+     "be >= T (accepted range [0.1, inf)), got 0.05 (T = 0.1 s is the library's sample "
+     "time"),
+    ("T: 70\n", "T = 70 (the file's), tf = 60.0 (the notebook's default); tf must be >= T"),
+    ("speed: 100\n", "the lap of the circle of radius 1.5 m must be >= 20.2 s (accepted "
+     "range [20.2, inf)): the tables' steady-state window starts at 20 s and needs two "
+     "samples; got 0.0942478 s"),
+    ("controllers: {C7: nomod:X}\n", "this notebook runs the paper's controllers only; one "
+     "of your own runs in fig02-05_monte_carlo, fig07-10_sinusoid, fig11-14_curvature"),
     ("", "sets no parameter"),
 ])
 def test_bad_parameter_exits_2_with_one_line_and_leaves_nothing(tmp_path, capsys, text,
@@ -149,7 +161,8 @@ def test_load_params(tmp_path):
     ("odometry: {velocity_noise: -1}\n", "odometry velocity_noise must be >= 0"),
     ("odometry: {colour: red}\n", "unknown odometry option(s) ['colour']"),
     ("reference: {period: -1}\n", "parameter reference (notebook fig07-10_sinusoid)"),
-    ("reference: {wobble: 1}\n", "not a keyword of wmrcore.references.sinusoid"),
+    ("reference: {wobble: 1}\n", "unknown parameter(s) wobble of reference sinusoid; valid: "
+     "x0, y0, vx, amplitude, period"),
     ("plants: {kinematic: kinematic, p: {plant: pioneer, substeps: 0}}\n",
      "parameter plants (notebook study_sensitivity): got {'kinematic': 'kinematic', 'p': "
      "{'plant': 'pioneer', 'sub...; plant 'p': substeps must be an integer >= 1"),

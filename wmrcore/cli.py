@@ -6,26 +6,40 @@ example.
 Commands
 --------
 ``simulate``
-    One closed-loop run; prints the cost CΦ (eq. 23) and the final errors, as JSON with
-    ``--json``::
+    One closed-loop run; prints the cost CΦ (eq. 23), the plant, what the controller
+    sensed and the final errors (JSON with ``--json``; the histories as CSV with
+    ``--csv``)::
 
         python -m wmrcore simulate --controller C3 --gains 1.06 1.12 1.95 \\
             --reference sinusoid --tf 60 --json
+        python -m wmrcore simulate --controller mymod:PPose --gains kp=1.2 kd=0.4
 
 ``mce``
     The Monte Carlo Experiment of Section 4.2 (:func:`wmrcore.mce.run`): writes
-    ``mce_<name>.csv`` (and ``mce_best.json`` with ``--best``), prints the minima::
+    ``mce_<name>.csv`` (and ``mce_best.json`` with ``--best``) into ``runs/mce_<name>/``
+    by default, prints the minima::
 
-        python -m wmrcore mce --controllers C1 C2 C3 --trials 1000 --seed 1 --out runs/mce
+        python -m wmrcore mce --controllers C1 C3 C7=mymod:PPose --trials 200 --best
 
 ``reproduce``
     The pipeline (:func:`wmrcore.pipeline.reproduce`): the notebooks as doit tasks, a
     rerun with new parameters, the book::
 
         python -m wmrcore reproduce -f p.yaml            # → runs/p/, runs/p/verdict_diff.md
+        python -m wmrcore reproduce -f p.yaml --dry-run  # what would run, with what
 
-Exit codes: 0 success; 1 a run failed (a notebook, the book build); 2 bad input, with one
-line ``error: ...`` on stderr (no traceback).
+**Nothing but** ``reproduce`` **writes the reference results.**  ``simulate`` writes only
+what ``--csv`` asks for, ``mce`` into ``runs/mce_<name>/`` (or ``--out DIR``, or
+``WMR_OUTPUT_DIR``); a target inside ``data/``, ``book/``, ``notebooks/`` or the sources
+is refused, and ``mce`` writes ``data/results`` only with ``--write-reference``.  Every
+command that writes result files passes :func:`before_writing` before it computes.
+
+Exit codes: 0 success; 1 a run failed (a notebook, the book build), with one line
+``error: ...`` on stderr naming the log file; 2 bad input, with one line ``error: ...`` on
+stderr (no traceback), nothing computed or written.
+
+``simulate`` and ``mce`` run in a light install (``pip install wmrcore``); ``reproduce``
+needs the extra ``[book]``.
 """
 
 from __future__ import annotations
@@ -34,84 +48,47 @@ import argparse
 import json
 import os
 import sys
-from collections.abc import Sequence
+from pathlib import Path
 from typing import Any, NoReturn
 
 from . import controllers as _controllers
 from . import paper as _paper
+from . import paths
 from . import plants as _plants
 from . import references as _references
+from .commands import (
+    format_text,
+    parse_reference_params,  # noqa: F401  (cli.parse_reference_params)
+    run_mce,
+    run_simulate,
+)
+from .errors import EXIT_BAD_INPUT, UsageError, missing_extra, one_line
 
-__all__ = ["main", "build_parser", "parse_reference_params", "run_simulate", "run_mce",
-           "run_reproduce"]
+# parse_reference_params, run_simulate and run_mce (wmrcore.commands) are imported here
+# for the callers that have always found them in this module.
+__all__ = ["main", "build_parser", "before_writing", "run_reproduce"]
 
-EXIT_BAD_INPUT = 2
-
-
-class _BadInput(Exception):
-    """A usage or input error, reported by :func:`main` as one line on stderr."""
+_OWN = "module:Class or path/to/file.py:Class"
 
 
 class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors become :class:`_BadInput` (one line, exit 2)."""
+    """An ArgumentParser whose usage errors become :class:`UsageError` (one line, exit 2)."""
 
     def error(self, message: str) -> NoReturn:
-        """Raise :class:`_BadInput` instead of printing the usage and exiting.
+        """Raise :class:`UsageError` instead of printing the usage and exiting.
 
         Parameters
         ----------
         message : str
             The argparse error message.
         """
-        raise _BadInput(f"{message} (see '{self.prog} --help')")
+        raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
-def _report(message: str) -> int:
+def _report(message: object) -> int:
     """Write a one-line ``error: ...`` to stderr; return :data:`EXIT_BAD_INPUT`."""
-    line = " ".join(str(message).split())  # one line, whatever the message held
-    print(f"error: {line}", file=sys.stderr)
+    print(f"error: {one_line(message)}", file=sys.stderr)
     return EXIT_BAD_INPUT
-
-
-def _value(text: str) -> Any:
-    """Parse a ``--reference-param`` value: a float, a comma-separated tuple, or a string."""
-    parts = [p.strip() for p in text.split(",")]
-    try:
-        nums = [float(p) for p in parts]
-    except ValueError:
-        return text
-    return nums[0] if len(nums) == 1 else tuple(nums)
-
-
-def parse_reference_params(items: Sequence[str] | None) -> dict[str, Any]:
-    """Turn repeated ``KEY=VALUE`` strings into keyword arguments of a reference.
-
-    Parameters
-    ----------
-    items : sequence of str or None
-        E.g. ``["radius=2.5", "start=1.0,0.5"]``; values are floats, or tuples of floats
-        when comma-separated.
-
-    Returns
-    -------
-    dict
-        ``{"radius": 2.5, "start": (1.0, 0.5)}``.
-
-    Raises
-    ------
-    ValueError
-        On an item without ``=``, an empty key or a repeated key.
-    """
-    out: dict[str, Any] = {}
-    for item in items or ():
-        key, sep, val = item.partition("=")
-        key = key.strip()
-        if not sep or not key or not val.strip():
-            raise ValueError(f"--reference-param must be KEY=VALUE, got {item!r}")
-        if key in out:
-            raise ValueError(f"--reference-param {key} given twice")
-        out[key] = _value(val)
-    return out
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -126,24 +103,37 @@ def build_parser() -> argparse.ArgumentParser:
                                  "robot (reproduction of J Intell Robot Syst 86:569-581).")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
+    _add_simulate(sub)
+    _add_mce(sub)
+    _add_reproduce(sub)
+    return parser
 
-    sim = sub.add_parser("simulate", help="simulate one closed-loop run and print its cost",
-                         description="Simulate one run; print the cost CΦ (eq. 23, "
-                                     "trapezoid rule) and the final tracking errors.",
-                         formatter_class=argparse.RawDescriptionHelpFormatter,
-                         epilog="example:\n  python -m wmrcore simulate --controller C3 "
-                                "--gains 1.06 1.12 1.95 --reference sinusoid --tf 60 --json")
+
+def _add_simulate(sub: Any) -> None:
+    sim = sub.add_parser(
+        "simulate", help="simulate one closed-loop run and print its cost",
+        description="Simulate one run; print the cost CΦ (eq. 23, trapezoid rule), the "
+                    "plant, what the controller sensed and the final tracking errors. "
+                    "Writes nothing unless --csv is given.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="example:\n  python -m wmrcore simulate --controller C3 --gains 1.06 1.12 "
+               "1.95 --reference sinusoid --tf 60 --json\n"
+               "  python -m wmrcore simulate --controller path/to/mine.py:PPose "
+               "--gains kp=1.2 kd=0.4 --csv")
     sim.add_argument("--controller", required=True, metavar="NAME",
-                     help=f"one of {', '.join(_controllers.NAMES)}")
-    sim.add_argument("--gains", required=True, nargs="+", type=float, metavar="K",
+                     help=f"one of {', '.join(_controllers.NAMES)}, or your own: {_OWN}")
+    sim.add_argument("--gains", required=True, nargs="+", metavar="K",
                      help="gains in the controller's declared order (C1-C3, C6: kx ky kpsi; "
-                          "C4: kx ky; C5: kp ka); every gain > 0")
+                          "C4: kx ky; C5: kp ka) or as NAME=VALUE pairs; every gain > 0")
     sim.add_argument("--reference", default="sinusoid", metavar="NAME",
-                     help=f"one of {', '.join(_references.NAMES)} (default: sinusoid)")
+                     help=f"one of {', '.join(_references.NAMES)}, or your own: "
+                          "module:attr or file.py:attr (default: sinusoid)")
     sim.add_argument("--reference-param", action="append", default=[], metavar="KEY=VALUE",
                      help="reference parameter, repeatable (e.g. radius=2.5, start=1.0,0.5)")
-    sim.add_argument("--plant", default="kinematic", metavar="NAME",
-                     help=f"one of {', '.join(_plants.NAMES)} (default: kinematic)")
+    sim.add_argument("--plant", default="mobilesim", metavar="NAME",
+                     help=f"one of {', '.join(_plants.NAMES)} (default: mobilesim, the "
+                          "MCE's plant: eq. 1 with the P3-AT firmware's limits; the "
+                          "controller sees the true pose)")
     sim.add_argument("--T", type=float, default=0.1, metavar="SECONDS",
                      help="sample time [s], > 0 (default 0.1)")
     sim.add_argument("--tf", type=float, default=60.0, metavar="SECONDS",
@@ -155,10 +145,9 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--psi-dot", default=None, choices=_controllers.PSI_DOT_MODES,
                      help="how C1-C3 evaluate the rate of psi_ez (default closed_form)")
     sim.add_argument("--json", action="store_true", help="print JSON instead of text")
-
-    _add_mce(sub)
-    _add_reproduce(sub)
-    return parser
+    sim.add_argument("--csv", nargs="?", const="", default=None, metavar="FILE",
+                     help="also write the histories as CSV (SimulationResult.to_csv); "
+                          "without FILE: runs/simulate/<controller>_<reference>.csv")
 
 
 def _add_mce(sub: Any) -> None:
@@ -167,13 +156,17 @@ def _add_mce(sub: Any) -> None:
     p = sub.add_parser(
         "mce", help="run the Monte Carlo Experiment (Section 4.2)",
         description="Run the Monte Carlo Experiment of Section 4.2 (randomised gain search, "
-                    "Theorem 1): write mce_<name>.csv with provenance and print the minimum "
-                    "cost of each controller.",
+                    "Theorem 1): write mce_<name>.csv with provenance (and mce_best.json "
+                    "with --best) into runs/mce_<name>/data/ and print the minimum cost of "
+                    "each controller. The reference results are written only with "
+                    "--write-reference.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         epilog="example:\n  python -m wmrcore mce --controllers C1 C2 C3 --trials 1000 "
-               "--seed 1 --out runs/mce --best")
+               "--seed 1 --best\n"
+               "  python -m wmrcore mce --controllers C3 C7=mymod:PPose --trials 200")
     p.add_argument("--controllers", nargs="+", default=list(_paper.INTERPOLATION), metavar="NAME",
-                   help=f"among {', '.join(_controllers.NAMES)} (default: C1 C2 C3)")
+                   help=f"among {', '.join(_controllers.NAMES)}, or your own: {_OWN}, "
+                        "optionally LABEL=SPEC (default: C1 C2 C3)")
     p.add_argument("--trials", type=int, default=N_PAPER,
                    help=f"trials per controller, >= 1 (default {N_PAPER})")
     p.add_argument("--seed", type=int, default=1, help="seed of the gain draws (default 1)")
@@ -189,10 +182,13 @@ def _add_mce(sub: Any) -> None:
                    help="worker processes (0: in-process, the default)")
     p.add_argument("--name", default="cli", help="table name: mce_<name>.csv (default cli)")
     p.add_argument("--out", default=None, metavar="DIR",
-                   help="output folder: DIR/data (default: WMR_OUTPUT_DIR, else the "
-                        "reference data/results)")
+                   help="output folder: DIR/data (default: WMR_OUTPUT_DIR if set, else "
+                        "runs/mce_<name>/; relative to the repository root in a clone)")
     p.add_argument("--best", action="store_true",
                    help="also write mce_best.json in the output folder")
+    p.add_argument("--write-reference", action="store_true",
+                   help="write into the reference results data/results instead (replaces "
+                        "the committed files of the same name; no --out)")
 
 
 def _add_reproduce(sub: Any) -> None:
@@ -207,6 +203,8 @@ def _add_reproduce(sub: Any) -> None:
                "  python -m wmrcore reproduce --list           # the registry\n"
                "  python -m wmrcore reproduce -f p.yaml        # p's notebooks and their "
                "downstream -> runs/p/\n"
+               "  python -m wmrcore reproduce -f p.yaml --dry-run   # what would run, with "
+               "which parameters\n"
                "  python -m wmrcore reproduce -f notebooks/params/experiments.kinematic.yaml"
                " \\\n      --only fig07-10_sinusoid --only claims\n"
                "  python -m wmrcore reproduce --check          # does data/results reproduce "
@@ -226,6 +224,9 @@ def _add_reproduce(sub: Any) -> None:
     p.add_argument("-j", "--jobs", type=int, default=2,
                    help="notebooks run side by side (doit workers, default 2)")
     p.add_argument("--list", action="store_true", help="print the notebooks and exit")
+    p.add_argument("--dry-run", action="store_true",
+                   help="check everything, print the notebooks that would run with the "
+                        "parameters each would receive, and exit (nothing written)")
     p.add_argument("--check", action="store_true",
                    help="re-execute every notebook in a scratch copy (--out DIR, default a "
                         "temporary folder) and compare its results with data/results number "
@@ -233,101 +234,68 @@ def _add_reproduce(sub: Any) -> None:
                         "the copy's book is built too)")
 
 
-def run_simulate(args: argparse.Namespace) -> dict[str, Any]:
-    """Run the ``simulate`` command.
+def _target(text: str, what: str, sub: str | None = None) -> Path:
+    """A command-line path, absolute (relative to :func:`wmrcore.paths.workspace`), refused
+    when it (or its subfolder ``sub``, where the files go) lies in a reference or source
+    folder."""
+    p = Path(text).expanduser()
+    p = (p if p.is_absolute() else paths.workspace() / p).resolve()
+    ref = paths.reference_folder(p) or (paths.reference_folder(p / sub) if sub else None)
+    if ref is not None:
+        where = ("in the repository outside runs/" if ref == paths.REPO_ROOT else
+                 f"in the reference or source folder {ref}")
+        raise UsageError(f"{what} {text} lies {where}: nothing but `reproduce` writes there; "
+                         f"choose a folder under {paths.runs_dir()} (the default) or outside "
+                         "the repository"
+                         + (", or pass --write-reference" if what == "--out" else ""))
+    return p
+
+
+def before_writing(args: argparse.Namespace) -> paths.Outputs | Path | None:
+    """The one gate of every command that writes result files, passed before it computes.
+
+    ``mce``: the output folder — ``--write-reference``: the reference results
+    (``data/results``; refused together with ``--out``); else ``--out DIR``, else
+    ``WMR_OUTPUT_DIR``, else ``runs/mce_<name>/`` — refused (:class:`UsageError`) when it
+    lies in a reference or source folder, the line naming ``--write-reference``.
+    ``simulate --csv [FILE]``: the file (default
+    ``runs/simulate/<controller>_<reference>.csv``), refused in those folders.
+    ``reproduce`` (every form that executes notebooks): the pipeline checks its own
+    targets; nothing to resolve here.
 
     Parameters
     ----------
     args : argparse.Namespace
-        Parsed arguments of the ``simulate`` subcommand.
+        The parsed command line.
 
     Returns
     -------
-    dict
-        :meth:`wmrcore.SimulationResult.summary` of the run plus the parameters that
-        produced it (``reference``, ``plant``, ``T``, ``tf``, ``steps``, ``x0``, ``seed``,
-        ``controller_options``), JSON-ready.
+    wmrcore.paths.Outputs, pathlib.Path or None
+        ``mce``: where it writes; ``simulate``: the CSV file or None; ``reproduce``: None.
 
     Raises
     ------
-    ValueError
-        On bad input (the library's checks, before simulating).
+    UsageError
+        Before anything is computed or written.
     """
-    from .simulate import simulate
-
-    ref_params = parse_reference_params(args.reference_param)
-    options: dict[str, Any] = {}
-    if args.psi_dot is not None:
-        if args.controller not in _paper.INTERPOLATION:
-            raise ValueError(f"--psi-dot applies only to C1, C2, C3, not to "
-                             f"{args.controller!r}")
-        options["psi_dot"] = args.psi_dot
-    try:
-        res = simulate(args.controller, args.gains, {"name": args.reference, **ref_params},
-                       plant=args.plant, T=args.T, tf=args.tf, x0=args.x0, seed=args.seed,
-                       controller_options=options)
-    except TypeError as exc:  # e.g. an unknown --reference-param keyword
-        raise ValueError(f"invalid --reference-param for {args.reference!r}: {exc}") from None
-    out = res.summary()
-    p = res.params
-    out.update({"reference": p["reference"], "plant": p["plant"], "T": p["T"],
-                "tf": p["tf"], "steps": p["steps"], "x0": p["x0"], "seed": p["seed"],
-                "controller_options": p["controller_options"]})
-    return out
-
-
-def _format_text(summary: dict[str, Any]) -> str:
-    gains = ", ".join(f"{k}={v:g}" for k, v in summary["gains"].items())
-    lines = [f"controller  {summary['controller']} ({gains})",
-             f"reference   {summary['reference']['name']}, plant {summary['plant']}, "
-             f"T = {summary['T']:g} s, tf = {summary['tf']:g} s ({summary['steps']} steps)",
-             f"cost        {summary['cost']:.6g} m²·s  (CΦ, eq. 23, axle centre)"]
-    if "cost_control_point" in summary:
-        lines.append(f"cost (a)    {summary['cost_control_point']:.6g} m²·s  "
-                     "(the point ahead that the law steers)")
-    if summary.get("cost_estimate") != summary.get("cost"):
-        lines.append(f"cost (est.) {summary['cost_estimate']:.6g} m²·s  (believed pose)")
-    lines.append(f"final ex    {summary['final_ex']:+.6g} m")
-    lines.append(f"final ey    {summary['final_ey']:+.6g} m")
-    return "\n".join(lines)
-
-
-def run_mce(args: argparse.Namespace) -> int:
-    """Run the ``mce`` command (:func:`wmrcore.mce.run`, :func:`wmrcore.mce.write_best`).
-
-    Returns
-    -------
-    int
-        0 on success.
-
-    Raises
-    ------
-    ValueError
-        On bad input (the library's checks, before any trial runs).
-    """
-    from . import mce, paths
-
-    if args.workers < 0:
-        raise ValueError(f"--workers must be >= 0, got {args.workers}")
-    out = paths.outputs(args.out)
-    executor = None
-    try:
-        if args.workers > 0:
-            from concurrent.futures import ProcessPoolExecutor
-            executor = ProcessPoolExecutor(args.workers)
-        res = mce.run(args.controllers, n_trials=args.trials, seed=args.seed,
-                      plant=args.plant, T=args.T, tf=args.tf, chunk_size=args.chunk_size,
-                      executor=executor)
-    finally:
-        if executor is not None:
-            executor.shutdown()
-    res.write(out, args.name)
-    if args.best:
-        mce.write_best(res, out)
-    for c in res.controllers:
-        g = ", ".join(f"{k}={v:.4f}" for k, v in res.best_gains(c).items())
-        print(f"{c}: min cost {res.min_cost(c):.4f} at trial {res.best_trial(c)} ({g})")
-    return 0
+    if args.command == "mce":
+        if args.write_reference:
+            if args.out is not None:
+                raise UsageError("--write-reference writes data/results: it takes no --out")
+            return paths.outputs("reference")
+        env = os.environ.get(paths.ENV_VAR) or None
+        if args.out is None and env == "reference":
+            raise UsageError(f"{paths.ENV_VAR}=reference names the reference results; "
+                             "nothing is written there without --write-reference")
+        text = args.out or env or str(paths.runs_dir() / f"mce_{args.name}")
+        return paths.outputs(_target(text, "--out" if args.out else paths.ENV_VAR, "data"))
+    if args.command == "simulate":
+        if args.csv is None:
+            return None
+        name = (f"{args.controller.rpartition(':')[2]}_"
+                f"{args.reference.rpartition(':')[2]}.csv")
+        return _target(args.csv or str(paths.runs_dir() / "simulate" / name), "--csv")
+    return None
 
 
 def run_reproduce(args: argparse.Namespace) -> int:
@@ -335,28 +303,34 @@ def run_reproduce(args: argparse.Namespace) -> int:
 
     Raises
     ------
-    wmrcore.pipeline.UsageError
+    UsageError
         On a bad option, notebook name or parameter (before anything is written).
     """
-    from .pipeline import reproduce
+    try:
+        from .pipeline import reproduce
+    except ImportError as exc:   # a light install: the pipeline needs the extra [book]
+        raise missing_extra(exc.name or "papermill", "book", "reproduce") from exc
 
     if args.check:
         from .pipeline.check import run_check
-        from .pipeline.params import UsageError
 
         clash = [o for o, v in (("-f", args.parameters), ("--only", args.only),
                                 ("--in-place", args.in_place), ("--list", args.list),
+                                ("--dry-run", args.dry_run),
                                 ("--no-book", args.no_book and args.book)) if v]
         if clash:
             raise UsageError(f"--check re-executes every notebook with its defaults: it "
                              f"takes no {', '.join(clash)}")
         if args.jobs < 1:
             raise UsageError(f"-j/--jobs must be >= 1, got {args.jobs}")
+        before_writing(args)
         return run_check(args.out, build=args.book, jobs=args.jobs)
+    if not (args.list or args.dry_run):
+        before_writing(args)
     build = True if args.book else (False if args.no_book else None)
     return reproduce(only=args.only, params_file=args.parameters, out_dir=args.out,
                      force=args.force, in_place=args.in_place, jobs=args.jobs, build=build,
-                     list_only=args.list)
+                     list_only=args.list, dry_run=args.dry_run)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -370,38 +344,29 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        Exit code: 0 on success, 1 when a run failed, 2 on bad input (with one line
-        ``error: ...`` on stderr).
+        Exit code: 0 on success, 1 when a run failed, 2 on bad input (each failure with
+        one line ``error: ...`` on stderr).
     """
-    from .pipeline.params import UsageError
-
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:          # --help
         return int(exc.code or 0)
-    except _BadInput as exc:
-        return _report(str(exc))
-    if args.command == "reproduce":
-        try:
+    except UsageError as exc:
+        return _report(exc)
+    try:
+        if args.command == "reproduce":
             return run_reproduce(args)
-        except UsageError as exc:
-            return _report(str(exc))
-    if args.command == "mce":
-        try:
-            return run_mce(args)
-        except ValueError as exc:
-            return _report(str(exc))
-        except ImportError as exc:
-            return _report(f"cannot load a component: {exc}")
+        target = before_writing(args)
+        if args.command == "mce":
+            return run_mce(args, target)
+        summary = run_simulate(args, csv=target)
+    except (UsageError, ValueError) as exc:
+        return _report(exc)
+    except ImportError as exc:  # an optional dependency (an extra) is missing
+        return _report(exc)
     try:
-        summary = run_simulate(args)
-    except ValueError as exc:
-        return _report(str(exc))
-    except ImportError as exc:  # a plant whose optional dependency is missing
-        return _report(f"cannot load a component: {exc}")
-    try:
-        print(json.dumps(summary, indent=2) if args.json else _format_text(summary))
+        print(json.dumps(summary, indent=2) if args.json else format_text(summary))
         sys.stdout.flush()
     except BrokenPipeError:  # e.g. piped into `head`: not an error of the run
         sys.stdout = open(os.devnull, "w")  # noqa: SIM115  (silence the exit-time flush)

@@ -21,18 +21,31 @@ into ``runs/<p's stem>/`` (or ``--out DIR``) every notebook that declares one of
 parameters and every notebook downstream of those (or exactly the ``--only`` ones), and
 writes ``runs/<name>/verdict_diff.md``.  A notebook executes only when doit finds its
 stamp, inputs or outputs changed; ``--force`` executes every selected one.
+``--dry-run`` checks everything and prints what would execute, with the parameters each
+notebook would receive, and writes nothing.
+
+**A notebook that fails** prints one line on stderr (``error: notebook NAME failed:
+Exception: message; traceback in LOG``) and the command exits 1; the log
+(``runs/<name>.log`` beside the rerun's folder, ``.cache/failed.log`` for the reference
+run) holds the traceback read from the failed notebook and papermill's output.  A
+rerun's ``verdict_diff.md`` lists the notebooks that failed; a rerun folder the
+invocation created and left without any result file is removed.
 """
 
 from __future__ import annotations
 
+import os
+import shutil
+import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from .. import paths
-from .params import UsageError, load_params, validate
+from .failures import FailureLog
+from .params import UsageError, canonical_specs, load_params, validate
 from .registry import REGISTRY, NotebookSpec, Registry, declared_parameters, default_registry
-from .tasks import Executor, Run, RunOutcome, run_pipeline
+from .tasks import Executor, Run, RunOutcome, papermill_executor, run_pipeline
 
 __all__ = ["reproduce", "list_notebooks", "notebook_names", "select_rerun", "UsageError",
            "Registry", "NotebookSpec", "REGISTRY", "default_registry", "Run", "RunOutcome",
@@ -106,12 +119,36 @@ def _checked_options(reg: Registry, only: Sequence[str] | None, params_file: str
     return list(only) if only else None
 
 
+def _has_results(target: Path) -> bool:
+    """True when a run folder holds a result: a file in ``data/``, ``figures/`` or
+    ``generated/``."""
+    return any(f.is_file() for sub in ("data", "figures", "generated")
+               for f in (target / sub).rglob("*"))
+
+
+def _dry_run(selected: Sequence[str], params: dict, declared: dict, target: Path,
+             params_file: str, out: Callable[[str], None]) -> None:
+    """Print the notebooks a rerun would execute and the parameters each would receive."""
+    out(f"dry run (nothing executed, nothing written): reproduce -f {params_file} would "
+        f"execute {len(selected)} notebook(s) into {target}, each where doit finds it not "
+        "up to date:")
+    for n in selected:
+        given = {k: v for k, v in params.items() if k in declared[n]}
+        defaults = {k: v for k, v in declared[n].items() if k not in given
+                    and k != "output_dir"}
+        out(f"  {n}")
+        out("    from the file: " + (", ".join(f"{k}={v!r}" for k, v in given.items())
+                                      or "nothing (downstream of the file's notebooks)"))
+        out("    defaults:      " + (", ".join(f"{k}={v}" for k, v in defaults.items())
+                                      or "none"))
+
+
 def _rerun(reg: Registry, only: Sequence[str] | None, params_file: str, out_dir: str | None,
-           force: bool, jobs: int, executor: Executor | None,
-           out: Callable[[str], None]) -> bool:
+           force: bool, jobs: int, executor: Executor | None, out: Callable[[str], None],
+           err: Callable[[str], None], dry_run: bool = False) -> bool:
     """A ``-f`` rerun into its own folder, with its verdict diff; True on success.
     Parameters, target folder and notebooks are checked before any file is written."""
-    params = load_params(params_file)
+    params = canonical_specs(load_params(params_file))
     target = Path(out_dir) if out_dir else Path("runs") / Path(params_file).stem
     if not target.is_absolute():
         target = ROOT / target
@@ -126,22 +163,66 @@ def _rerun(reg: Registry, only: Sequence[str] | None, params_file: str, out_dir:
     if lacking:
         raise UsageError(f"notebook(s) {', '.join(lacking)} have no output_dir parameter: "
                          "they cannot be rerun into a separate folder")
+    if dry_run:
+        _dry_run(selected, params, declared, target, params_file, out)
+        return True
     # ---- everything checked: from here on files are written
+    created = not target.exists()
+    log = FailureLog(target.with_name(target.name + ".log"))
     run = Run(output_dir=target, params=params, force=force)
     out(f"rerun with {params_file} into {target}: {', '.join(selected)}")
-    outcome = run_pipeline(reg, selected, run, jobs=jobs, executor=executor, out=out)
-    from .diff import write_verdict_diff
+    with _user_code_path(params):
+        outcome = run_pipeline(reg, selected, run, jobs=jobs,
+                               executor=log.wrap(executor or papermill_executor), out=out)
+    failed = {n: log.reasons.get(n, "failed (see the output above)") for n in outcome.failed}
+    failed.update({n: "not run: a notebook upstream failed" for n in outcome.skipped})
+    removed = created and not outcome.ok and not _has_results(target)
+    if removed:
+        shutil.rmtree(target, ignore_errors=True)
+    else:
+        from .diff import write_verdict_diff
 
-    diff = write_verdict_diff(target, executed=selected, params=params)
-    out(f"  verdict diff: {diff}")
+        diff = write_verdict_diff(target, executed=selected, params=params, failed=failed)
+        out(f"  verdict diff: {diff}")
+    if not outcome.ok:
+        err(log.line(outcome, removed=target if removed else None))
     return outcome.ok
+
+
+class _user_code_path:
+    """While a rerun with controllers of one's own runs: the working directory first on the
+    kernels' ``PYTHONPATH``, so that ``module:Class`` resolves in a notebook as it did
+    here (file specs are absolute already: :func:`~.params.canonical_specs`)."""
+
+    def __init__(self, params: dict) -> None:
+        self.active = "controllers" in params
+        self.before: str | None = None
+
+    def __enter__(self) -> None:
+        if self.active:
+            self.before = os.environ.get("PYTHONPATH")
+            os.environ["PYTHONPATH"] = os.pathsep.join(
+                [os.getcwd(), *([self.before] if self.before else [])])
+
+    def __exit__(self, *exc: object) -> None:
+        if not self.active:
+            return
+        if self.before is None:
+            os.environ.pop("PYTHONPATH", None)
+        else:
+            os.environ["PYTHONPATH"] = self.before
+
+
+def _stderr(line: str) -> None:
+    print(f"error: {line}", file=sys.stderr)
 
 
 def reproduce(*, only: Sequence[str] | None = None, params_file: str | None = None,
               out_dir: str | None = None, force: bool = False, in_place: bool = False,
               jobs: int = 2, build: bool | None = None, list_only: bool = False,
-              registry: Registry | None = None, executor: Executor | None = None,
-              out: Callable[[str], None] = print) -> int:
+              dry_run: bool = False, registry: Registry | None = None,
+              executor: Executor | None = None, out: Callable[[str], None] = print,
+              err: Callable[[str], None] = _stderr) -> int:
     """Run the pipeline (the ``reproduce`` command); returns the exit status.
 
     Parameters
@@ -160,13 +241,20 @@ def reproduce(*, only: Sequence[str] | None = None, params_file: str | None = No
         Build the book; None: for a full reference run only.
     list_only : bool
         Print the registry and return.
+    dry_run : bool
+        Check everything, print the notebooks that would execute (and, for a rerun, the
+        parameters each would receive), write nothing.
     registry, executor
         For tests (default: :data:`REGISTRY`, papermill).
+    out : callable
+        Where progress lines go (stdout).
+    err : callable
+        Where the one line of a failure goes (default: ``error: ...`` on stderr).
 
     Returns
     -------
     int
-        0 success; 1 a notebook or the build failed.
+        0 success; 1 a notebook or the build failed (one line through ``err``).
 
     Raises
     ------
@@ -183,16 +271,28 @@ def reproduce(*, only: Sequence[str] | None = None, params_file: str | None = No
     t0 = time.perf_counter()
 
     if params_file:
-        ok = _rerun(reg, only, params_file, out_dir, force, jobs, executor, out)
+        ok = _rerun(reg, only, params_file, out_dir, force, jobs, executor, out, err,
+                    dry_run)
+        if dry_run:
+            return 0
     else:
         selected = only or present
+        if dry_run:
+            out(f"dry run (nothing executed, nothing written): the reference run would "
+                f"execute, where doit finds them not up to date, with their defaults: "
+                f"{', '.join(selected)}")
+            return 0
         run = Run(force=force, in_place=in_place)
         do_build = (not only) if build is None else build
         do_build = do_build and not in_place
         for n in reg.unregistered():
             out(f"note: {n} is not in the registry (wmrcore/pipeline/registry.py): not run")
-        outcome = run_pipeline(reg, selected, run, jobs=jobs, executor=executor, out=out)
+        log = FailureLog(ROOT / ".cache" / "failed.log")
+        outcome = run_pipeline(reg, selected, run, jobs=jobs,
+                               executor=log.wrap(executor or papermill_executor), out=out)
         ok = outcome.ok
+        if not ok:
+            err(log.line(outcome))
         if ok and do_build:
             from .book import build_book, write_rerun_example
 
@@ -200,5 +300,8 @@ def reproduce(*, only: Sequence[str] | None = None, params_file: str | None = No
             if not ok:
                 out("  the worked rerun example of the chapter 'Rerunning' FAILED")
             ok = build_book(out=out) and ok
+            if not ok:
+                err("the book build or its worked rerun example failed (see the output "
+                    "above)")
     out(f"{'done' if ok else 'FAILED'} ({time.perf_counter() - t0:.1f} s)")
     return 0 if ok else 1

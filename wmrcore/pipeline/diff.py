@@ -200,7 +200,8 @@ def _inputs_of_run(data: Path) -> list[list[str]]:
 def verdict_diff_markdown(run_data: Path, reference_data: Path = paths.RESULTS, *,
                           title: str = "Verdict diff", executed: Sequence[str] = (),
                           params: Mapping[str, Any] | None = None, base: str = "C3",
-                          heading_level: int = 1, check: bool = True) -> str:
+                          heading_level: int = 1, check: bool = True,
+                          failed: Mapping[str, str] | None = None) -> str:
     """The text of ``verdict_diff.md`` for a run folder's ``data/``.
 
     Parameters
@@ -221,6 +222,8 @@ def verdict_diff_markdown(run_data: Path, reference_data: Path = paths.RESULTS, 
         ``1``: ``# title``; ``2`` for a section inside a page.
     check : bool
         Refuse cost tables without a matching provenance record.
+    failed : mapping, optional
+        ``{notebook: reason}`` of the notebooks that failed or did not run (listed first).
 
     Raises
     ------
@@ -234,6 +237,12 @@ def verdict_diff_markdown(run_data: Path, reference_data: Path = paths.RESULTS, 
         lines += [f"Parameters: {shown or 'none'}.", ""]
     if executed:
         lines += ["Notebooks of this rerun: " + ", ".join(f"`{n}`" for n in executed) + ".",
+                  ""]
+    if failed:
+        lines += [f"{h}# Notebooks that failed", "",
+                  "Their results are missing from this rerun; what reads them fell back on "
+                  "the reference (below):", "",
+                  _table([[f"`{n}`", r] for n, r in failed.items()], ["notebook", "reason"]),
                   ""]
     lines += [f"{h}# Verdicts that changed", "", *_verdict_section(run_data, reference_data)]
     lines += [f"{h}# Paired cost differences (controller − {base})", "",
@@ -313,11 +322,13 @@ def _key(d: PairedDifference) -> tuple[str, ...]:
 
 def write_verdict_diff(run_dir: Path, *, executed: Sequence[str] = (),
                        params: Mapping[str, Any] | None = None,
-                       reference_data: Path = paths.RESULTS) -> Path:
-    """Write ``<run_dir>/verdict_diff.md`` (atomically); returns its path."""
+                       reference_data: Path = paths.RESULTS,
+                       failed: Mapping[str, str] | None = None) -> Path:
+    """Write ``<run_dir>/verdict_diff.md`` (atomically); returns its path.  ``failed``:
+    ``{notebook: reason}`` of the notebooks that failed (listed)."""
     from .. import store
 
     text = verdict_diff_markdown(run_dir / "data", reference_data,
                                  title=f"Verdict diff: {run_dir.name}", executed=executed,
-                                 params=params)
+                                 params=params, failed=failed)
     return store.atomic_write_text(run_dir / "verdict_diff.md", text)

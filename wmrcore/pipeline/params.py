@@ -2,210 +2,45 @@
 
 A parameter file is papermill YAML: a mapping ``name: value``.  Every name must be
 declared in the ``parameters`` cell of at least one selected notebook and have a rule in
-:data:`RULES` (keyed by parameter name; :data:`OVERRIDES` where two notebooks use one name
-for different things).  A bad value is a :class:`UsageError` with one line naming the
-parameter and its accepted range — raised before anything is written.
+:data:`~wmrcore.pipeline.rules.RULES` (keyed by parameter name;
+:data:`~wmrcore.pipeline.rules.OVERRIDES` where two notebooks use one name for different
+things).  A bad value is a :class:`UsageError` with one line naming the parameter and its
+accepted range — raised before anything is written.
 
-A mapping- or list-valued parameter whose entries the library interprets (plant options,
-odometry options, the sinusoid's keywords, the sensitivity study's grid and plants) is
-checked a second time by :data:`NESTED`: the library's own validator is called on the
-notebook's effective parameters (its defaults with the file's values over them) — e.g.
-``plants.make(plant, **plant_options)`` — so the rules live in one place, the library, and
-a bad nested value is refused before any notebook starts, not inside one.
+Two more checks run on each notebook's **effective parameters** (its defaults with the
+file's values over them), so that a value is judged with the ones it meets:
+
+* :data:`NESTED` — a mapping- or list-valued parameter whose entries the library
+  interprets (plant options, odometry options, the sinusoid's keywords, the sensitivity
+  study's grid and plants, the controllers and gains of your own) is checked by the
+  library's own validator — e.g. ``plants.make(plant, **plant_options)``;
+* :data:`CROSS` — parameters that depend on each other (``tf ≥ T``, a circle's lap at
+  least one control period, a measuring window shorter than the run) are checked by the
+  function that guards them in the library (:func:`wmrcore.simulate.check_horizon` …),
+  also when the file sets only one of them and the other is the notebook's default.
+
+The rules live in one place, the library, and a bad value is refused before any notebook
+starts, not inside one.
 """
 
 from __future__ import annotations
 
 import ast
 import difflib
-import math
 import os
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from ..controllers import NAMES as CONTROLLER_NAMES
-from ..controllers.taylorpoly import ROOT_RULES
-from ..maps.mce_grid import PLANTS as GRID_PLANTS
-from ..maps.mce_grid import start_poses
-from ..plants import NAMES as PLANT_NAMES
+from ..errors import UsageError, one_line
+from .rules import OVERRIDES, RULES, Rule, rule_for  # noqa: F401  (P.Rule, P.RULES …)
 
-__all__ = ["UsageError", "Rule", "RULES", "OVERRIDES", "NESTED", "load_params", "validate",
-           "rule_for", "check_nested"]
-
-
-class UsageError(Exception):
-    """A bad command line or parameter file (exit status 2, one line)."""
-
-
-@dataclass(frozen=True)
-class Rule:
-    """One parameter's accepted values.
-
-    Attributes
-    ----------
-    accepted : str
-        The accepted range in words (shown in the error line).
-    check : callable
-        ``check(value) -> bool``.
-    """
-
-    accepted: str
-    check: Callable[[Any], bool]
-
-
-# ------------------------------------------------------------------ predicates
-
-def _is_int(v: Any) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool)
-
-
-def _is_num(v: Any) -> bool:
-    return (isinstance(v, (int, float)) and not isinstance(v, bool)
-            and math.isfinite(float(v)))
-
-
-def _int_at_least(lo: int) -> Rule:
-    return Rule(f"an integer >= {lo}", lambda v: _is_int(v) and v >= lo)
-
-
-def _positive() -> Rule:
-    return Rule("a finite number > 0", lambda v: _is_num(v) and v > 0)
-
-
-def _finite() -> Rule:
-    return Rule("a finite number", _is_num)
-
-
-def _open_unit() -> Rule:
-    return Rule("a number in the open interval (0, 1)", lambda v: _is_num(v) and 0 < v < 1)
-
-
-def _vector(n: int, what: str) -> Rule:
-    return Rule(f"a list of {n} finite numbers ({what})",
-                lambda v: isinstance(v, list) and len(v) == n and all(map(_is_num, v)))
-
-
-def _list_of(item: Rule, what: str, *, distinct: bool = False) -> Rule:
-    def check(v: Any) -> bool:
-        return (isinstance(v, list) and len(v) > 0 and all(item.check(x) for x in v)
-                and (not distinct or len(set(map(repr, v))) == len(v)))
-    return Rule(f"a non-empty list{' of distinct' if distinct else ' of'} {what}", check)
-
-
-def _one_of(options: Sequence[str]) -> Rule:
-    return Rule("one of " + ", ".join(options), lambda v: isinstance(v, str) and v in options)
-
-
-def _mapping() -> Rule:
-    return Rule("a mapping (YAML {key: value})",
-                lambda v: isinstance(v, dict) and all(isinstance(k, str) for k in v))
-
-
-_POSE = _vector(3, "x [m], y [m], heading [rad]")
-_CONTROLLER = _one_of(CONTROLLER_NAMES)
-_PLANT = _one_of(PLANT_NAMES)
-_ROOT = _one_of(ROOT_RULES)
-_LIMIT = Rule("a finite number > 0 or 'unlimited'",
-              lambda v: v == "unlimited" or (_is_num(v) and v > 0))
-
-#: The rule of every parameter a registered notebook declares (``output_dir`` excepted:
-#: the pipeline sets it).
-RULES: dict[str, Rule] = {
-    # seeds and sizes
-    "seed": _int_at_least(0),
-    "nees_seed": _int_at_least(0),
-    "n_trials": _int_at_least(1),
-    "mce_trials": _int_at_least(1),
-    "n_seeds": _int_at_least(1),
-    "repetitions": _int_at_least(1),
-    "reference_sample": _int_at_least(1),
-    "chunk_size": _int_at_least(1),
-    "n_points": _int_at_least(1),
-    "nees_runs": _int_at_least(1),
-    "nees_groups": _int_at_least(1),
-    "frames": _int_at_least(1),
-    "dpi": _int_at_least(1),
-    "width_px": _int_at_least(1),
-    "local_maxiter": _int_at_least(1),
-    "population": _int_at_least(1),
-    "ensemble": _int_at_least(0),
-    "latency": _int_at_least(0),
-    "budget": Rule("null or an integer >= 1", lambda v: v is None or (_is_int(v) and v >= 1)),
-    "mce_seeds": _list_of(_int_at_least(0), "integers >= 0", distinct=True),
-    "orders": _list_of(_int_at_least(0), "integers >= 0", distinct=True),
-    # times [s] and other positive quantities
-    "T": _positive(),
-    "tf": _positive(),
-    "T_hold": _positive(),
-    "window": _positive(),
-    "convergence_T": _positive(),
-    "convergence_tf": _positive(),
-    "t_step": _positive(),
-    "nees_tf": _positive(),
-    "t_max": _positive(),
-    "r_max": _positive(),
-    "speed": _positive(),
-    "radii": _list_of(_positive(), "finite numbers > 0 (circle radii [m])"),
-    "u_step": _finite(),
-    "r_step": _finite(),
-    "trace_heading": _finite(),
-    "headings": _list_of(_finite(), "finite numbers (headings [rad])"),
-    "kpsi_grid": _list_of(_positive(), "finite gains > 0 [1/s]"),
-    "rot_accel_grid": _list_of(_LIMIT, "limits > 0 [rad/s²] or 'unlimited'"),
-    "mce_rot_accel": _list_of(_LIMIT, "limits > 0 [rad/s²] or 'unlimited'"),
-    "bounds": Rule("a list [low, high] of finite numbers, 0 <= low < high",
-                   lambda v: isinstance(v, list) and len(v) == 2 and all(map(_is_num, v))
-                   and 0 <= v[0] < v[1]),
-    "delta": _open_unit(),
-    "eps": _open_unit(),
-    # poses
-    "x0": _POSE,
-    "x0_aligned": _POSE,
-    "start": _vector(2, "x [m], y [m]"),
-    "poses": _list_of(_POSE, "poses [x, y, heading]"),
-    "convergence_poses": _list_of(_POSE, "poses [x, y, heading]"),
-    # names
-    "controller": _CONTROLLER,
-    "controllers": _list_of(_CONTROLLER, "controllers among " + ", ".join(CONTROLLER_NAMES),
-                            distinct=True),
-    "plant": _PLANT,
-    "mce_plant": _PLANT,
-    "plants": _list_of(_PLANT, "plants among " + ", ".join(PLANT_NAMES), distinct=True),
-    "roots": _list_of(_ROOT, "root rules among " + ", ".join(ROOT_RULES), distinct=True),
-    "convergence_variants": _list_of(_ROOT, "root rules among " + ", ".join(ROOT_RULES),
-                                     distinct=True),
-    "on_missing": _one_of(("raise", "pending")),
-    "pose_names": _list_of(_one_of(tuple(start_poses())), "start poses of "
-                           "wmrcore.maps.start_poses", distinct=True),
-    "plant_names": _list_of(_one_of(tuple(GRID_PLANTS)), "plants of wmrcore.maps.PLANTS",
-                            distinct=True),
-    "executor": Rule("null or 'dask'", lambda v: v is None or v == "dask"),
-    "recompute": Rule("true or false", lambda v: isinstance(v, bool)),
-    "n_workers": _int_at_least(1),
-    "gains_source": _one_of(("auto", "mce", "table1")),
-    "design": _one_of(("oat", "full")),
-    "local_method": Rule("a non-empty string (a scipy.optimize.minimize method)",
-                         lambda v: isinstance(v, str) and bool(v.strip())),
-    "gains": Rule("'table1' or a mapping {controller: gains}",
-                  lambda v: v == "table1" or (isinstance(v, dict) and len(v) > 0
-                                              and all(k in CONTROLLER_NAMES for k in v))),
-    # option mappings, checked by the library when the notebook runs
-    "plant_options": _mapping(),
-    "reference": _mapping(),
-    "odometry": _mapping(),
-    "grid": _mapping(),
-    "base": _mapping(),
-}
-
-#: ``(notebook, parameter)`` whose meaning differs from :data:`RULES`.
-OVERRIDES: dict[tuple[str, str], Rule] = {
-    ("robot_model", "gains"): _list_of(_positive(), "finite gains > 0"),
-    ("study_sensitivity", "plants"): _mapping(),
-}
+# UsageError (wmrcore.errors), Rule, RULES, OVERRIDES and rule_for (.rules) are imported
+# here for the callers that have always found them in this module.
+__all__ = ["NESTED", "CROSS", "load_params", "validate", "check_nested", "check_cross",
+           "canonical_specs"]
 
 
 # ------------------------------------------------------------------ nested values
@@ -227,10 +62,28 @@ def _odometry(value: Mapping[str, Any], ctx: Mapping[str, Any]) -> None:
 def _reference(value: Mapping[str, Any], ctx: Mapping[str, Any]) -> None:
     from .. import references
 
-    try:
-        references.sinusoid(**value)
-    except TypeError as exc:
-        raise ValueError(f"not a keyword of wmrcore.references.sinusoid: {exc}") from None
+    references.get("sinusoid", **value)   # an unknown keyword: the valid ones listed
+
+
+def _own_controllers(value: Any, ctx: Mapping[str, Any]) -> None:
+    from .. import usercode
+    from ..controllers import NAMES
+
+    usercode.selection(value, default=NAMES)   # every spec loads, no name twice
+
+
+def _experiment_gains(value: Any, ctx: Mapping[str, Any]) -> None:
+    from .. import experiments, usercode
+    from ..controllers import NAMES, get
+
+    chosen = usercode.selection(ctx.get("controllers"), default=NAMES)
+    by_name = {c if isinstance(c, str) else c.name: c for c in chosen}
+    for name, gains in (value or {}).items():
+        if name not in by_name:
+            raise ValueError(f"gains given for {name}, which the run does not have (its "
+                             f"controllers: {', '.join(by_name)})")
+        ctrl = get(name) if isinstance(by_name[name], str) else by_name[name]
+        experiments.parse_gain_set(ctrl, gains)
 
 
 def _sensitivity_plants(value: Mapping[str, Any], ctx: Mapping[str, Any]) -> None:
@@ -300,7 +153,68 @@ NESTED: dict[str | tuple[str, str], Callable[[Any, Mapping[str, Any]], None]] = 
     ("robot_physics", "grid"): _physics_validation_grid,
     "gains": _gain_table,
     ("robot_model", "gains"): _gain_list,
+    ("fig02-05_monte_carlo", "controllers"): _own_controllers,
+    ("fig07-10_sinusoid", "controllers"): _own_controllers,
+    ("fig11-14_curvature", "controllers"): _own_controllers,
+    ("fig07-10_sinusoid", "gains"): _experiment_gains,
+    ("fig11-14_curvature", "gains"): _experiment_gains,
 }
+
+
+# ------------------------------------------------------------------ cross-parameter checks
+# Each calls the library function that guards the parameters, on the effective ctx.
+
+def _horizon(ctx: Mapping[str, Any], T: str = "T", tf: str = "tf") -> None:
+    from ..simulate import DEFAULT_T, check_horizon
+
+    if T in ctx:
+        check_horizon(ctx[T], ctx[tf])
+        return
+    try:
+        check_horizon(DEFAULT_T, ctx[tf])
+    except ValueError as exc:
+        raise ValueError(f"{exc} (T = {DEFAULT_T} s is the library's sample time, "
+                         "wmrcore.simulate.DEFAULT_T: this notebook has no T parameter)"
+                         ) from None
+
+
+def _steady_window(ctx: Mapping[str, Any]) -> None:
+    from .. import experiments
+
+    experiments.check_duration(ctx["tf"], ctx["T"])
+
+
+def _laps(ctx: Mapping[str, Any]) -> None:
+    from .. import experiments, references
+
+    for R in ctx["radii"]:
+        lap = references.circle(R, start=tuple(ctx["start"]), speed=ctx["speed"]).duration
+        experiments.check_duration(lap, ctx["T"], f"the lap of the circle of radius {R} m")
+
+
+def _turn_window(ctx: Mapping[str, Any]) -> None:
+    from ..plants import mujoco_validation
+
+    mujoco_validation.check_window(ctx["tf"], ctx["window"])
+
+
+#: ``(notebooks or None for every notebook, names, check(ctx))``: parameters checked
+#: together.  A check runs for a notebook that declares every one of ``names`` (or, with
+#: ``DEFAULT_T``, only the ``tf``) when the file sets at least one of them.
+CROSS: tuple[tuple[tuple[str, ...] | None, tuple[str, ...], Callable[[Mapping[str, Any]],
+                                                                      None]], ...] = (
+    (None, ("T", "tf"), _horizon),
+    # notebooks that simulate at the library's sample time (no T parameter)
+    (("map_limit_cycle", "study_fold", "study_order_n", "study_psi_dot",
+      "study_sensitivity", "robot_model"), ("tf",), _horizon),
+    (("robot_model",), ("nees_tf",), lambda ctx: _horizon(ctx, tf="nees_tf")),
+    (("claims",), ("convergence_T", "convergence_tf"),
+     lambda ctx: _horizon(ctx, "convergence_T", "convergence_tf")),
+    # the experiments' steady-state tables need a run past the window's start
+    (("fig07-10_sinusoid",), ("T", "tf"), _steady_window),
+    (("fig11-14_curvature",), ("T", "radii", "speed", "start"), _laps),
+    (("robot_physics",), ("tf", "window"), _turn_window),
+)
 
 
 def _defaults(sources: Mapping[str, str] | Sequence[str]) -> dict[str, Any]:
@@ -344,18 +258,69 @@ def check_nested(params: Mapping[str, Any], notebook: str,
             continue
         try:
             check(ctx[name], ctx)
-        except (ValueError, TypeError) as exc:
+        except (ValueError, TypeError, ImportError) as exc:
             given = "" if name in params else " (its default, with the file's other values)"
-            reason = " ".join(str(exc).split())
             raise UsageError(f"parameter {name} (notebook {notebook}){given}: got "
-                             f"{_show(ctx[name])}; {reason}") from None
+                             f"{_show(ctx[name])}; {one_line(exc)}") from None
 
 
-def rule_for(name: str, notebook: str | None = None) -> Rule | None:
-    """The rule of ``name`` (for ``notebook`` when it overrides it); None if unknown."""
-    if notebook is not None and (notebook, name) in OVERRIDES:
-        return OVERRIDES[(notebook, name)]
-    return RULES.get(name)
+def check_cross(params: Mapping[str, Any], notebook: str,
+                sources: Mapping[str, str] | Sequence[str]) -> None:
+    """Check the parameters of :data:`CROSS` that a notebook would receive together.
+
+    A value the file sets is judged with the notebook's default of the other (``tf: 0.05``
+    in the file against the notebook's ``T = 0.1``).
+
+    Parameters
+    ----------
+    params : mapping
+        The parameter file's values (already checked one by one).
+    notebook : str
+        A notebook receiving some of them.
+    sources : mapping
+        Its parameters cell, ``{name: default source text}``.
+
+    Raises
+    ------
+    UsageError
+        One line naming the parameters, which came from the file and which are the
+        notebook's defaults, and the library's reason.
+    """
+    ctx = {**_defaults(sources), **{k: v for k, v in params.items() if k in sources}}
+    for notebooks, names, check in CROSS:
+        if notebooks is not None and notebook not in notebooks:
+            continue
+        if not all(n in sources and n in ctx for n in names):
+            continue
+        if not any(n in params for n in names):
+            continue       # the file sets none of them: the notebook's own defaults hold
+        if names == ("tf",) and "T" in sources:
+            continue       # the notebook's T is a parameter: the (T, tf) entry checks it
+        try:
+            check(ctx)
+        except (ValueError, TypeError) as exc:
+            shown = ", ".join(f"{n} = {_show(ctx[n])} ("
+                              + ("the file's" if n in params else "the notebook's default")
+                              + ")" for n in names)
+            raise UsageError(f"parameters {', '.join(names)} (notebook {notebook}): "
+                             f"{shown}; {one_line(exc)}") from None
+
+
+def canonical_specs(params: Mapping[str, Any]) -> dict[str, Any]:
+    """``params`` with every controller spec of ``controllers`` made loadable from another
+    process: a relative file path (``mine.py:PPose``) becomes absolute, taken from the
+    working directory (:func:`wmrcore.usercode.canonical`)."""
+    from .. import usercode
+
+    out = dict(params)
+    value = out.get("controllers")
+    if isinstance(value, list):
+        out["controllers"] = [usercode.canonical(v) if isinstance(v, str) else v
+                              for v in value]
+    elif isinstance(value, dict):
+        out["controllers"] = {k: usercode.canonical(v) if isinstance(v, str) else v
+                              for k, v in value.items()}
+    return out
 
 
 def load_params(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -420,7 +385,7 @@ def validate(params: Mapping[str, Any], declared: Mapping[str, Sequence[str]],
             rule = rule_for(name, nb)
             if rule is None:
                 raise UsageError(f"parameter {name} (notebook {nb}) has no rule in "
-                                 "wmrcore/pipeline/params.py; add one")
+                                 "wmrcore/pipeline/rules.py; add one")
             if not rule.check(value):
                 where = f" (notebook {nb})" if any(k[1] == name for k in OVERRIDES) else ""
                 raise UsageError(f"parameter {name}{where}: got {_show(value)}; "
@@ -428,10 +393,29 @@ def validate(params: Mapping[str, Any], declared: Mapping[str, Sequence[str]],
     for nb, names in declared.items():
         if any(name in names for name in params):
             check_nested(params, nb, names)
-    if "T" in params and "tf" in params and _is_num(params["T"]) and _is_num(params["tf"]):
-        if params["tf"] < params["T"]:
-            raise UsageError(f"parameter tf: got {params['tf']!r}; accepted: a number >= T "
-                             f"({params['T']!r})")
+            check_cross(params, nb, names)
+    _check_own_gains(params, declared)
+
+
+def _check_own_gains(params: Mapping[str, Any], declared: Mapping[str, Sequence[str]]
+                     ) -> None:
+    """A controller of your own in an experiment needs gains: given in ``gains``, or tuned
+    by ``fig02-05_monte_carlo`` in the same rerun."""
+    from .. import usercode
+    from ..controllers import NAMES
+
+    value = params.get("controllers")
+    if value is None or "fig02-05_monte_carlo" in declared:
+        return
+    own = [c.name for c in usercode.selection(value, default=NAMES) if not isinstance(c, str)]
+    given = params.get("gains") or {}
+    for nb in ("fig07-10_sinusoid", "fig11-14_curvature"):
+        lacking = [c for c in own if c not in given]
+        if nb in declared and "controllers" in declared[nb] and lacking:
+            raise UsageError(f"parameter controllers (notebook {nb}): {', '.join(lacking)} "
+                             f"has no gains; give them (gains: {{{lacking[0]}: [...]}}) or let "
+                             "the MCE tune them in the same rerun (--only "
+                             f"fig02-05_monte_carlo --only {nb})")
 
 
 def _show(value: Any) -> str:

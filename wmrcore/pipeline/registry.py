@@ -8,7 +8,7 @@ result-file names in a run's data folder (``data/results`` for the reference run
 reads (directly or through others) what it writes.
 
 Adding a notebook is one entry here (and, for a new parameter name, one rule in
-:mod:`wmrcore.pipeline.params`); ``tests/test_pipeline_registry.py`` checks every entry
+:mod:`wmrcore.pipeline.rules`); ``tests/test_pipeline_registry.py`` checks every entry
 against the notebook's source and, for a cheap notebook, against what a run writes.
 """
 
