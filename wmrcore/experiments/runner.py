@@ -268,11 +268,18 @@ def run_sinusoid(gains: Mapping[str, Mapping[str, Mapping[str, float]]] | None =
     gains : mapping, optional
         ``{gainset: {controller: {gain: value}}}``; default :func:`gainsets`.
     plant : str
-        Plant name ("pioneer": dynamics, odometry and EKF; "mujoco": the physics-engine
-        P3-AT, odometry and EKF; "mobilesim"; "kinematic").  On the plants with odometry
-        (:data:`ODOMETRY_PLANTS`) the noise-free run and the ensemble run beside the headline.
+        Plant name (default "pioneer": the Carelli-group dynamic model; "mujoco": the
+        physics-engine P3-AT; "mobilesim"; "kinematic").  **Sensing comes from**
+        ``plant_options``: with the default ``plant_options=None`` the robot runs
+        **without odometry** — the controller sees the true pose, there is no noise, no
+        ensemble and no noise-free companion run.  Odometry and the EKF are on only when
+        ``plant_options`` turns them on (``{"odometry": True, "ekf": True}``, as the
+        notebook ``fig07-10_sinusoid`` does); then, on the plants with odometry
+        (:data:`ODOMETRY_PLANTS`), the noise-free run and the ensemble run beside the
+        headline.
     plant_options : mapping, optional
-        Plant options (odometry noise, EKF …).
+        Plant options (odometry and its noise, EKF, gyro, position fix …; see
+        :class:`wmrcore.plants.pioneer.PioneerPlant`); default none: no odometry.
     T, tf : float
         Sample time and duration [s].
     x0 : (3,)
@@ -284,7 +291,9 @@ def run_sinusoid(gains: Mapping[str, Mapping[str, Mapping[str, float]]] | None =
         Keyword arguments of :func:`wmrcore.references.sinusoid` (start (1 m, 1 m)).
     controllers : sequence of str or Controller
         Which controllers to run: names among C1–C6 and/or instances of
-        :class:`wmrcore.Controller` of your own (gains keyed by the instance's ``name``).
+        :class:`wmrcore.Controller` of your own (gains keyed by the instance's ``name``;
+        one named in text, ``module:Class``, is loaded by
+        :func:`wmrcore.usercode.selection`).
     ensemble : int
         Number of odometry-noise seeds of the cost ensemble (0: none); used only when the
         plant has odometry.
@@ -322,7 +331,8 @@ def run_curvature(gains: Mapping[str, Mapping[str, Mapping[str, float]]] | None 
     common random numbers); the noise ensemble and ``headline`` as in :func:`run_sinusoid`
     (each circle picks its own headline member).
     ``controllers``: names among C1–C6 and/or :class:`wmrcore.Controller` instances (as
-    in :func:`run_sinusoid`).
+    in :func:`run_sinusoid`).  ``plant`` and ``plant_options`` as in :func:`run_sinusoid`:
+    on the default "pioneer" without odometry unless ``plant_options`` turns it on.
 
     Returns
     -------
