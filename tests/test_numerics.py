@@ -201,3 +201,19 @@ def test_derivation_from_chaotic_trials_follows_the_provenance():
                    "summary.json": "computed from mce_a.csv",
                    "verdicts.json": "computed from summary.json",
                    "grid.json": "computed from Monte Carlo trials of its own"}
+
+
+@needs_pin
+def test_the_cli_computes_at_the_pin_unless_told_otherwise(tmp_path):
+    """`python -m wmrcore mce` started without the pin re-executes under it; --native-simd
+    keeps the CPU's loops, and the provenance says which."""
+    for flag, pinned in (((), True), (("--native-simd",), None)):
+        out = tmp_path / ("native" if flag else "pinned")
+        proc = _run(_unpinned_env(), "-m", "wmrcore", "mce", "--controllers", "C1",
+                    "--trials", "3", "--out", str(out), *flag)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        [prov] = out.glob("data/*.csv.provenance.json")
+        rec = json.loads(prov.read_text())
+        assert rec["numerics"]["opted_out"] is bool(flag)
+        if pinned:
+            assert rec["numerics"]["pinned"] is True
