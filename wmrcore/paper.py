@@ -2,6 +2,7 @@
 
 This module is the only library code that reads ``data/paper/`` or knows what the paper
 states: Table 1 (:func:`table1`), the claims registry (:func:`claims_registry`), the
+declaration of the explanation study "Why C3 does not win" (:func:`why_c3_declaration`), the
 controller groups (:data:`INTERPOLATION`, :data:`COMPARISON`, :data:`CONTROLLERS`), the
 settings the paper states (:data:`SETTINGS`) and Theorem 1 (:func:`sample_size`, eq. 20).
 Everything else imports from here; tests keep their own independent copy of the few
@@ -26,8 +27,9 @@ from .paths import PAPER_DATA
 from .validation import check_int_at_least, check_open_unit
 
 __all__ = ["INTERPOLATION", "COMPARISON", "CONTROLLERS", "TABLE1_FILE", "CLAIMS_FILE",
-           "Table1", "table1", "table1_raw", "claims_registry", "Settings", "SETTINGS",
-           "sample_size", "failure_probability", "group_of"]
+           "WHY_C3_FILE", "Table1", "table1", "table1_raw", "claims_registry",
+           "why_c3_declaration", "Settings", "SETTINGS", "sample_size", "failure_probability",
+           "group_of"]
 
 #: The paper's interpolation-based controllers (Section 2): orders 0, 1, 2.
 INTERPOLATION: tuple[str, ...] = ("C1", "C2", "C3")
@@ -39,6 +41,7 @@ CONTROLLERS: tuple[str, ...] = INTERPOLATION + COMPARISON
 
 TABLE1_FILE = PAPER_DATA / "table1.json"
 CLAIMS_FILE = PAPER_DATA / "claims.json"
+WHY_C3_FILE = PAPER_DATA / "why_c3.json"
 
 
 def group_of(controller: str) -> str:
@@ -141,6 +144,52 @@ def table1_raw(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
 def claims_registry(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
     """The raw claims registry (default ``data/paper/claims.json``); see :mod:`wmrcore.claims`."""
     return _read(Path(path) if path is not None else CLAIMS_FILE)
+
+
+#: The sections every declaration of the explanation study must hold.
+_WHY_C3_KEYS = ("written", "revisions", "quantity", "rule", "baseline", "factors",
+                "counterfactuals", "settings", "accrual", "limits", "steady_state")
+_COUNTERFACTUAL_KEYS = ("id", "factor", "label", "against", "plant", "odometry", "gains",
+                        "start", "text")
+
+
+def why_c3_declaration(path: str | os.PathLike[str] | None = None) -> dict[str, Any]:
+    """The declaration of the explanation study "Why C3 does not win" (default
+    ``data/paper/why_c3.json``): the quantity explained, the counterfactuals (one factor
+    removed each, with the run each is set against), the rule that says when a factor
+    explains the penalty, and the settings of the time split and the limit intervals.
+    Committed before the study computed anything (:mod:`wmrcore.studies.why_c3`).
+
+    Raises
+    ------
+    ValueError
+        If the file is missing or malformed, lacks a section (naming it), a
+        counterfactual lacks a field, two share an id, or one is set against an unknown
+        run.
+    """
+    p = Path(path) if path is not None else WHY_C3_FILE
+    raw = _read(p)
+    if not isinstance(raw, Mapping):
+        raise ValueError(f"{p}: the declaration must be a JSON object")
+    for key in _WHY_C3_KEYS:
+        if key not in raw:
+            raise ValueError(f"{p}: the declaration lacks the section {key!r}")
+    ids = [raw["baseline"].get("id")]
+    for cf in raw["counterfactuals"]:
+        for key in _COUNTERFACTUAL_KEYS:
+            if key not in cf:
+                raise ValueError(f"{p}: counterfactual {cf.get('id', '?')!r} lacks {key!r}")
+        if cf["factor"] not in raw["factors"]:
+            raise ValueError(f"{p}: counterfactual {cf['id']!r} names the unknown factor "
+                             f"{cf['factor']!r} (factors: {', '.join(raw['factors'])})")
+        if cf["id"] in ids:
+            raise ValueError(f"{p}: the id {cf['id']!r} is declared twice")
+        ids.append(cf["id"])
+    for cf in raw["counterfactuals"]:
+        if cf["against"] not in ids:
+            raise ValueError(f"{p}: counterfactual {cf['id']!r} is set against the unknown "
+                             f"run {cf['against']!r}")
+    return dict(raw)
 
 
 # ---------------------------------------------------------------- stated settings
