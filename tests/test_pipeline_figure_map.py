@@ -80,8 +80,8 @@ def test_book_page_includes_the_generated_map():
 
 def test_toc_order_and_existing_chapters_only():
     assert book.CHAPTERS == ("model_controllers", "convergence", "robot_model",
-                             "monte_carlo", "experiments", "maps", "reproduction", "errata",
-                             "studies", "own_controller", "rerunning", "reproducibility",
+                             "monte_carlo", "experiments", "maps", "reproduction", "why_c3",
+                             "errata", "studies", "own_controller", "rerunning", "reproducibility",
                              "figure_map", "api", "source")
     text = book.toc()
     for ch in book.CHAPTERS:

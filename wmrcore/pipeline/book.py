@@ -33,7 +33,7 @@ ROOT = paths.REPO_ROOT
 #: exists (a toc entry for a missing file fails the ``-W`` build).
 CHAPTERS: tuple[str, ...] = (
     "model_controllers", "convergence", "robot_model", "monte_carlo", "experiments", "maps",
-    "reproduction", "errata", "studies", "own_controller", "rerunning", "reproducibility",
+    "reproduction", "why_c3", "errata", "studies", "own_controller", "rerunning", "reproducibility",
     "figure_map", "api", "source",
 )
 

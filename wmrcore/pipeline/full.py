@@ -92,6 +92,9 @@ FULL_STUDIES: tuple[FullStudy, ...] = (
               "C1–C3, 12 local iterations, a population of 200",
               "C1–C6, 60 local iterations, a population of 100",
               tables=("mce_optimum_gap.md",)),
+    FullStudy("study_why_c3", ("ext_why_c3_approach.png",),
+              "4 odometry-noise members, C1 and C3, the 1.5 m circle, no physics robot",
+              "20 members, C1, C2, C3 and C6, the three circles, the physics robot"),
 )
 
 

@@ -191,6 +191,14 @@ REGISTRY: tuple[NotebookSpec, ...] = (
         snippets=("map_physics.md", "claims_physics.md"), chapter="maps",
         params_file=_full("map_physics")),
     NotebookSpec(
+        "study_why_c3",
+        reads=("mce_best.json", "map_mce_grid.json", "map_c4.json",
+               "experiment_costs_sinusoid.csv"),
+        writes=("study_why_c3.json",), figures=("ext_why_c3_approach.png",),
+        snippets=("why_c3_answer.md", "why_c3_sinusoid.md", "why_c3_curvature.md",
+                  "why_c3_accrual.md", "why_c3_c2.md", "why_c3_c4.md"),
+        chapter="why_c3", params_file=_full("study_why_c3")),
+    NotebookSpec(
         "tutorial_own_controller",
         figures=("ext_own_sinusoid_paths.png", "ext_own_sinusoid_cost.png",
                  "ext_own_curvature_paths.png", "ext_own_curvature_cost.png"),
