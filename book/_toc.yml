@@ -21,3 +21,27 @@ chapters:
   - file: api
   - file: source
   - file: appendix
+    sections:
+      - file: notebooks/robot_model
+      - file: notebooks/robot_physics
+      - file: notebooks/fig02-05_monte_carlo
+      - file: notebooks/mce_repeatability
+      - file: notebooks/mce_optimum_gap
+      - file: notebooks/mce_theorem1
+      - file: notebooks/tab2_controllers
+      - file: notebooks/convergence
+      - file: notebooks/fig07-10_sinusoid
+      - file: notebooks/fig11-14_curvature
+      - file: notebooks/map_limit_cycle
+      - file: notebooks/map_c4
+      - file: notebooks/map_mce_grid
+      - file: notebooks/study_fold
+      - file: notebooks/study_order_n
+      - file: notebooks/study_psi_dot
+      - file: notebooks/study_sensitivity
+      - file: notebooks/map_physics
+      - file: notebooks/claims
+      - file: notebooks/page_one
+      - file: notebooks/study_why_c3
+      - file: notebooks/tutorial_own_controller
+      - file: notebooks/animation_sinusoid
