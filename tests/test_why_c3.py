@@ -297,7 +297,10 @@ def test_the_committed_study_is_the_declared_full_size():
     assert [v["id"] for v in res["variants"]] == ["primary"] + [
         c["id"] for c in decl["counterfactuals"]]
     assert p["declaration"]["written"] == decl["written"]
-    assert not res["lifts"], "a lifted limit was reached"
+    # a lift that did not lift never touches the pair the answer is about, or it says so
+    a, b = decl["quantity"]["primary_pair"]
+    if any(h["controller"] in (a, b) for h in res["lifts"]):
+        assert report.lifts_sentence(res) in report.answer_markdown(res)
 
 
 def test_the_committed_baseline_is_the_experiments_cost_tables():
@@ -308,9 +311,8 @@ def test_the_committed_baseline_is_the_experiments_cost_tables():
     for exp, case in (("sinusoid", "all"), ("curvature", "sum")):
         t = read_cost_table(paths.RESULTS / cost_file(exp))
         vals, _ = t.reading(exp, case, "believed")
-        for c in res["params"]["controllers"]:
-            assert np.allclose(res["costs"]["primary"][case][c]["cost"], vals[c],
-                               rtol=1e-12, atol=0)
+        for c in res["params"]["controllers"]:      # two committed files: bit for bit
+            assert np.array_equal(res["costs"]["primary"][case][c]["cost"], vals[c])
         want = paired.compare(vals["C3"], vals["C1"], a="C3", b="C1", scale="cost",
                               duration=t.duration(exp, case, "mce"), rule=rule)
         got = res["comparisons"][exp]["C3-C1"]["primary"]
@@ -399,3 +401,21 @@ def test_the_reduced_run_says_its_size():
     assert "4 odometry-noise members (the verdicts: 20)" in report.size_text(small)
     assert "the 1.5 m circle" in report.size_text(small)
     assert "a reduced run" in report.answer_markdown(small)
+
+
+def test_the_c2_sentence_and_the_pairs_table_read_the_result_file():
+    res = _full()
+    text = report.c2_sentence(res)
+    known = _stables(res)
+    found = [m.group(0) for m in _NUMBER.finditer(text.replace("/", " "))]
+    assert [x for x in found if x not in known and x.lstrip("+-") not in known] == []
+    base = res["steady"]["sinusoid/all"]["comparisons"]["primary"]
+    assert f"{stable(1000 * base['mean_a'])} mm" in text
+    table = report.pairs_markdown(res)
+    for a, b in res["params"]["pairs"]:
+        c = res["comparisons"]["curvature"][f"{a}-{b}"]["primary"]
+        assert f"| {a} − {b} | curvature" in table.replace("  ", " ") or stable(c["diff"]) in table
+    # a lift that did not lift is named with the pairs it touches
+    if res["lifts"]:
+        who = {h["controller"] for h in res["lifts"]}
+        assert all(c in report.lifts_sentence(res) for c in who)

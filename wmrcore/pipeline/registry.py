@@ -196,7 +196,7 @@ REGISTRY: tuple[NotebookSpec, ...] = (
                "experiment_costs_sinusoid.csv"),
         writes=("study_why_c3.json",), figures=("ext_why_c3_approach.png",),
         snippets=("why_c3_answer.md", "why_c3_sinusoid.md", "why_c3_curvature.md",
-                  "why_c3_accrual.md", "why_c3_c2.md", "why_c3_c4.md"),
+                  "why_c3_accrual.md", "why_c3_pairs.md", "why_c3_c2.md", "why_c3_c4.md"),
         chapter="why_c3", params_file=_full("study_why_c3")),
     NotebookSpec(
         "tutorial_own_controller",

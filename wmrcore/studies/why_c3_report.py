@@ -29,7 +29,8 @@ from .why_c3_rule import Status
 
 __all__ = ["FULL_ENSEMBLE", "size_text", "is_reduced", "difference_text",
            "counterfactual_markdown", "accrual_text", "limits_markdown", "answer_markdown",
-           "lifts_sentence", "c2_sentence", "c4_sentence", "source_line", "summary_lines"]
+           "lifts_sentence", "pairs_markdown", "c2_sentence", "c4_sentence", "source_line",
+           "summary_lines"]
 
 #: The verdicts' ensemble size: a smaller run says its size.
 FULL_ENSEMBLE = 20
@@ -141,17 +142,25 @@ def limits_markdown(result: Mapping[str, Any], run: str = "odometry_off",
 
 
 def lifts_sentence(result: Mapping[str, Any]) -> str:
-    """Whether a command reached a lifted velocity limit (a lift that did not lift)."""
+    """Whether a command reached a lifted velocity limit (a lift that did not lift), and
+    which pairs that touches."""
+    lab = _labels(result)
     lifted = [v["label"] for v in result["variants"]
               if {"max_speed", "max_turn_rate"} & set(v["options"])]
     if not lifted:
         return ""
-    hits = result["lifts"]
-    if not hits:
-        return ("No command reached a lifted velocity limit in the runs that lift them: "
-                + "; ".join(lifted) + ".")
-    return ("A command reached a lifted limit in " + "; ".join(
-        f"{h['run']} ({h['case']}, {h['controller']}, {h['limit']})" for h in hits) + ".")
+    if not result["lifts"]:
+        return ("No command reached a lifted velocity limit in the runs that lift them ("
+                + "; ".join(lifted) + ").")
+    seen: dict[tuple[str, str, str], list[str]] = {}
+    for h in result["lifts"]:
+        seen.setdefault((h["run"], h["controller"], h["limit"]), []).append(h["case"])
+    parts_ = [f"{c}'s command reached the lifted {lim} in '{lab[run]}' ("
+              + ", ".join("the sinusoid" if k == "all" else f"the {k} m circle" for k in cases)
+              + ")" for (run, c, lim), cases in seen.items()]
+    who = sorted({c for _, c, _ in seen})
+    return ("; ".join(parts_) + f": there the lift did not lift, so that run says nothing "
+            f"about the pairs with {_names(who)}; the other pairs are not touched.")
 
 
 def _value(result, experiment: str, key: str, vid: str) -> str:
@@ -237,7 +246,10 @@ def answer_markdown(result: Mapping[str, Any], pair: Sequence[str] = ("C3", "C1"
     s4 = ("" if not several else
           " Removing any one of these removes the penalty, so it needs all of them together;"
           " no shares are attributed (pairs of factors were not run).")
-    return s1 + s2 + s3 + s4 + _kept(result, key) + _physics_sentence(result, key) + "\n"
+    lift = ("" if not any(h["controller"] in pair for h in result["lifts"])
+            else " " + lifts_sentence(result))
+    return (s1 + s2 + s3 + s4 + _kept(result, key) + lift + _physics_sentence(result, key)
+            + "\n")
 
 
 def _physics_sentence(result: Mapping[str, Any], key: str) -> str:
@@ -253,9 +265,48 @@ def _physics_sentence(result: Mapping[str, Any], key: str) -> str:
             f"{b}'s {stable(means[b])})" if low == a else
             f"the lowest mean sinusoid cost of the six is {low}'s ({stable(means[low])}; "
             f"{a} {stable(means[a])}, {b} {stable(means[b])})")
-    return (f" The answer does not carry over to every robot: on the physics robot's nominal "
-            f"cell, with the same gains and noise members, {a} − {b} on the sinusoid is "
-            f"{stable(c['diff'])} ({_interval(c)}: {Relation(c['outcome'])}), and {rank}.")
+    there = ("the penalty is there too" if Relation(c["outcome"]) == Relation.HIGHER
+             else "there is no penalty")
+    return (f" On the physics robot's nominal cell, with the same gains and noise members, "
+            f"{there}: {a} − {b} on the sinusoid is {stable(c['diff'])} ({_interval(c)}: "
+            f"{Relation(c['outcome'])}), and {rank}.")
+
+
+def pairs_markdown(result: Mapping[str, Any]) -> str:
+    """The other pairs of the declaration: each one's baseline difference and which
+    counterfactuals remove its penalty, per experiment."""
+    lab = _labels(result)
+    rows = []
+    for a, b in result["params"]["pairs"]:
+        key = f"{a}-{b}"
+        for exp in _NAMES:
+            c = result["comparisons"][exp][key]["primary"]
+            ans = result["explanation"][exp][key]["answer"]
+            what = {"no penalty": "no penalty to explain",
+                    "none": "none alone" + ("" if ans["largest_drop"] is None else
+                                            f" (largest drop: {lab[ans['largest_drop']]})")
+                    }.get(ans["kind"], "; ".join(lab[f] for f in ans["factors"]))
+            rows.append([f"{a} − {b}", exp, f"{stable(c['diff'])} {_interval(c)}",
+                         str(Relation(c["outcome"])), what])
+    return markdown_table(["pair", "experiment", "primary robot [m² s] [95 % interval]",
+                           "relation", "removed by"], rows)
+
+
+def _steady_removal(result, s: Mapping[str, Any]) -> str:
+    lab = _labels(result)
+    ans = s["answer"]
+
+    def mm(f):
+        c = s["comparisons"][f]
+        return (f"C2 {stable(1000 * c['mean_a'])} mm, C1 {stable(1000 * c['mean_b'])} mm: "
+                f"{Relation(c['outcome'])}")
+    if ans["kind"] == "no penalty":
+        return "there is no excess to explain"
+    if ans["kind"] == "none":
+        best = ans["largest_drop"]
+        return ("no single counterfactual removes it" + ("" if best is None else
+                f"; it falls most with {lab[best]} ({mm(best)})"))
+    return "removed by " + "; ".join(f"{lab[f]} ({mm(f)})" for f in ans["factors"])
 
 
 def c2_sentence(result: Mapping[str, Any]) -> str:
@@ -266,23 +317,22 @@ def c2_sentence(result: Mapping[str, Any]) -> str:
                 "run).\n")
     s = st["sinusoid/all"]
     base = s["comparisons"]["primary"]
-    ans = s["answer"]
-    lab = _labels(result)
     head = (f"C2's steady-state error on the sinusoid, {stable(1000 * base['mean_a'])} mm "
             f"against C1's {stable(1000 * base['mean_b'])} mm (believed pose, t ≥ "
-            f"{result['params']['t_s']:g} s; C2 − C1 {Relation(base['outcome'])})")
-    if ans["kind"] in ("none", "no penalty"):
-        body = ", is not removed by any single counterfactual"
-    else:
-        body = ", goes with " + "; ".join(
-            f"{lab[f]} (C2 {stable(1000 * s['comparisons'][f]['mean_a'])} mm, C1 "
-            f"{stable(1000 * s['comparisons'][f]['mean_b'])} mm: "
-            f"{Relation(s['comparisons'][f]['outcome'])})" for f in ans["factors"])
+            f"{result['params']['t_s']:g} s; C2 − C1: {Relation(base['outcome'])}): "
+            + _steady_removal(result, s))
     circles = [k for k in st if k.startswith("curvature/")]
-    same = [k.split("/")[1] for k in circles if st[k]["answer"]["factors"] == ans["factors"]]
-    tail = (f"; on the circles the same counterfactuals remove it on "
-            f"{len(same)} of {len(circles)}" + (f" ({', '.join(same)} m)" if same else ""))
-    return head + body + tail + ".\n"
+    if not circles:
+        return head + ".\n"
+    mm = "/".join(stable(1000 * st[k]["comparisons"]["primary"]["mean_a"]) for k in circles)
+    radii = "/".join(k.split("/")[1] for k in circles)
+    kinds = {st[k]["answer"]["kind"] for k in circles}
+    if kinds == {"none"}:
+        tail = "no single counterfactual removes it either"
+    else:
+        tail = "; ".join(f"{k.split('/')[1]} m: " + _steady_removal(result, st[k])
+                         for k in circles)
+    return head + f"; on the circles (C2 {mm} mm at R = {radii} m) {tail}.\n"
 
 
 def c4_sentence(c4_map: Mapping[str, Any], table: Any) -> str:
