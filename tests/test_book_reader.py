@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: chapter pages whose figures are measured at both widths
 FIGURE_PAGES = ("intro", "model_controllers", "convergence", "robot_model", "monte_carlo",
-                "experiments", "maps", "reproduction", "studies", "own_controller")
+                "experiments", "maps", "reproduction", "why_c3", "studies", "own_controller")
 #: window sizes a reader uses: a desktop and a phone (CSS px)
 WINDOWS = {"desktop": (1400, 1000), "phone": (390, 844)}
 
