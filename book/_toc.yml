@@ -11,6 +11,7 @@ chapters:
   - file: experiments
   - file: maps
   - file: reproduction
+  - file: why_c3
   - file: errata
   - file: studies
   - file: own_controller
@@ -41,5 +42,6 @@ chapters:
       - file: notebooks/map_physics
       - file: notebooks/claims
       - file: notebooks/page_one
+      - file: notebooks/study_why_c3
       - file: notebooks/tutorial_own_controller
       - file: notebooks/animation_sinusoid
