@@ -14,10 +14,10 @@ import subprocess
 import numpy as np
 import pytest
 
-from wmrcore import paired, paper, paths, store
+from wmrcore import paper, paths, store
 from wmrcore.cost import tracking_cost
 from wmrcore.experiments.costs import cost_file, read_cost_table
-from wmrcore.outcome import Relation
+from wmrcore.outcome import IntervalRule, Relation
 from wmrcore.pipeline.params import load_params
 from wmrcore.plants import parameters
 from wmrcore.plants.mobilesim import MobileSimPlant
@@ -81,9 +81,9 @@ def test_a_malformed_declaration_is_refused_naming_what_is_wrong(tmp_path):
 
 def test_the_rule_is_criteria_v3s_interval_rule_with_its_settings():
     raw = json.loads((paths.PAPER_DATA / "claims.json").read_text(encoding="utf-8"))
-    t = raw["criteria_v3"]["tie_rule"]
+    t = raw["criteria_v3"]["interval_rule"]
     r = v3_rule()
-    assert isinstance(r, paired.IntervalRule)
+    assert isinstance(r, IntervalRule)
     assert (r.rel_min, r.floor_rms, r.level) == (t["rel_min"], t["floor_rms"], t["level"])
 
 
@@ -108,13 +108,13 @@ def test_variants_resolve_the_lifted_limits_to_numbers():
 def test_identical_controllers_are_equal_with_an_interval_and_in_one_run():
     x = np.array([1.2, 1.25, 1.19, 1.3])
     c = compare_pair(x, x.copy(), "C3", "C1", duration=60.0)
-    assert c.outcome == Relation.EQUAL and c.ci == (0.0, 0.0) and c.diff == 0.0
+    assert c.relation == Relation.EQUAL and c.ci == (0.0, 0.0) and c.diff == 0.0
     one = compare_pair([1.2], [1.2], "C3", "C1", duration=60.0)
-    assert one.outcome == Relation.EQUAL and one.ci is None
+    assert one.relation == Relation.EQUAL and one.ci is None
 
 
-def _c(outcome, diff):
-    return {"outcome": outcome, "diff": diff}
+def _c(relation, diff):
+    return {"relation": relation, "diff": diff}
 
 
 def test_explain_applies_the_declared_rule_to_each_counterfactual():
@@ -275,7 +275,7 @@ def test_a_small_study_pairs_the_experiments_own_members():
     # the gains counterfactual with the primary's gains is the primary, pair by pair
     assert res["costs"]["gains_pioneer"] == res["costs"]["primary"]
     cmp = res["comparisons"]["sinusoid"]["C3-C1"]
-    assert cmp["gains_pioneer"]["outcome"] == cmp["primary"]["outcome"]
+    assert cmp["gains_pioneer"]["relation"] == cmp["primary"]["relation"]
     assert res["explanation"]["sinusoid"]["C3-C1"]["statuses"]["gains_pioneer"]["status"] in (
         str(Status.DOES_NOT_EXPLAIN), str(Status.NO_PENALTY))
     s = res["accrual"]["sinusoid"]["C3-C1"]["cases"]["all"]["split"]
@@ -313,10 +313,10 @@ def test_the_committed_baseline_is_the_experiments_cost_tables():
         vals, _ = t.reading(exp, case, "believed")
         for c in res["params"]["controllers"]:      # two committed files: bit for bit
             assert np.array_equal(res["costs"]["primary"][case][c]["cost"], vals[c])
-        want = paired.compare(vals["C3"], vals["C1"], a="C3", b="C1", scale="cost",
-                              duration=t.duration(exp, case, "mce"), rule=rule)
+        want = rule.compare(vals["C3"], vals["C1"], a="C3", b="C1", scale="cost",
+                            duration=t.duration(exp, case, "mce"))
         got = res["comparisons"][exp]["C3-C1"]["primary"]
-        assert got["outcome"] == str(want.outcome)
+        assert got["relation"] == str(want.relation)
         assert got["diff"] == pytest.approx(want.diff, rel=1e-10)
         assert got["ci"] == pytest.approx(list(want.ci), rel=1e-9)
 

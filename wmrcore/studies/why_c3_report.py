@@ -95,7 +95,7 @@ def counterfactual_markdown(result: Mapping[str, Any], experiment: str,
         status = st[v["id"]]["status"] if v["id"] in st else "(the baseline)"
         ci = "one run" if c["ci"] is None else _interval(c)
         rows.append([lab[v["id"]], against, f"{stable(c['diff'])} {ci}",
-                     str(Relation(c["outcome"])), status])
+                     str(Relation(c["relation"])), status])
     head = ["run", "set against", f"{pair[0]} − {pair[1]} [m² s] [95 % interval]",
             "relation", "penalty"]
     return markdown_table(head, rows)
@@ -265,7 +265,7 @@ def _physics_sentence(result: Mapping[str, Any], key: str) -> str:
             f"{b}'s {stable(means[b])})" if low == a else
             f"the lowest mean sinusoid cost of the six is {low}'s ({stable(means[low])}; "
             f"{a} {stable(means[a])}, {b} {stable(means[b])})")
-    there = ("the penalty is there too" if Relation(c["outcome"]) == Relation.HIGHER
+    there = ("the penalty is there too" if Relation(c["relation"]) == Relation.HIGHER
              else "there is no penalty")
     return (f" On the physics robot's nominal cell, with the same gains and noise members, "
             f"{there}: {a} − {b} on the sinusoid is {stable(c['diff'])} ({_interval(c)}: "
@@ -287,7 +287,7 @@ def pairs_markdown(result: Mapping[str, Any]) -> str:
                                             f" (largest drop: {lab[ans['largest_drop']]})")
                     }.get(ans["kind"], "; ".join(lab[f] for f in ans["factors"]))
             rows.append([f"{a} − {b}", exp, f"{stable(c['diff'])} {_interval(c)}",
-                         str(Relation(c["outcome"])), what])
+                         str(Relation(c["relation"])), what])
     return markdown_table(["pair", "experiment", "primary robot [m² s] [95 % interval]",
                            "relation", "removed by"], rows)
 

@@ -24,8 +24,7 @@ from typing import Any
 
 from numpy.typing import ArrayLike
 
-from .. import paired, paper
-from ..outcome import Relation
+from ..outcome import Comparison, IntervalRule, Relation
 
 __all__ = ["Status", "v3_rule", "compare_pair", "explain", "answer"]
 
@@ -39,32 +38,23 @@ class Status(StrEnum):
     NO_PENALTY = "no penalty in its baseline"
 
 
-def v3_rule(registry: Mapping[str, Any] | None = None) -> paired.IntervalRule:
-    """Criteria v3's interval rule with the settings of ``data/paper/claims.json``.
+def v3_rule(registry: Mapping[str, Any] | None = None) -> IntervalRule:
+    """The interval rule of the criteria in force (v3), with the settings of
+    ``data/paper/claims.json`` (:func:`wmrcore.claims.live_rule`).
 
     Parameters
     ----------
     registry : mapping, optional
         The claims registry (default :func:`wmrcore.paper.claims_registry`).
-
-    Raises
-    ------
-    ValueError
-        If the registry has no ``criteria_v3`` rule settings.
     """
-    reg = registry if registry is not None else paper.claims_registry()
-    sec = reg.get("criteria_v3", {})
-    t = sec.get("tie_rule")
-    if not isinstance(t, Mapping):
-        raise ValueError("the claims registry declares no criteria_v3 rule settings "
-                         "(criteria_v3.tie_rule)")
-    return paired.IntervalRule(rel_min=float(t["rel_min"]), floor_rms=float(t["floor_rms"]),
-                               level=float(t["level"]))
+    from ..claims import live_rule
+
+    return live_rule(registry)
 
 
 def compare_pair(a_values: ArrayLike, b_values: ArrayLike, a: str, b: str, *,
                  scale: str = "cost", duration: float | None = None,
-                 rule: paired.IntervalRule | None = None) -> paired.Comparison:
+                 rule: IntervalRule | None = None) -> Comparison:
     """``a − b`` paired member by member (one value each: a deterministic run) under the
     v3 interval rule — the one comparison of the study.
 
@@ -81,20 +71,19 @@ def compare_pair(a_values: ArrayLike, b_values: ArrayLike, a: str, b: str, *,
     rule : IntervalRule, optional
         Default :func:`v3_rule`.
     """
-    return paired.compare(a_values, b_values, a=a, b=b, scale=scale, duration=duration,
-                          rule=rule if rule is not None else v3_rule())
+    return (rule if rule is not None else v3_rule()).compare(
+        a_values, b_values, a=a, b=b, scale=scale, duration=duration)
 
 
-def _relation(c: Mapping[str, Any] | paired.Comparison) -> Relation:
-    word = c.outcome if isinstance(c, paired.Comparison) else c["outcome"]
-    return Relation(word)
+def _relation(c: Mapping[str, Any] | Comparison) -> Relation:
+    return c.relation if isinstance(c, Comparison) else Relation(c["relation"])
 
 
-def _diff(c: Mapping[str, Any] | paired.Comparison) -> float:
-    return float(c.diff if isinstance(c, paired.Comparison) else c["diff"])
+def _diff(c: Mapping[str, Any] | Comparison) -> float:
+    return float(c.diff if isinstance(c, Comparison) else c["diff"])
 
 
-def explain(comparisons: Mapping[str, Mapping[str, Any] | paired.Comparison],
+def explain(comparisons: Mapping[str, Mapping[str, Any] | Comparison],
             against: Mapping[str, str]) -> dict[str, dict[str, Any]]:
     """The status of every counterfactual of one pair in one experiment.
 
