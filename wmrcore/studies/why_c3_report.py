@@ -166,7 +166,7 @@ def lifts_sentence(result: Mapping[str, Any]) -> str:
 def _value(result, experiment: str, key: str, vid: str) -> str:
     c = result["comparisons"][experiment][key][vid]
     ci = "one deterministic run" if c["ci"] is None else _interval(c)
-    return f"{stable(c['diff'])}, {ci}: {Relation(c['outcome'])}"
+    return f"{stable(c['diff'])}, {ci}: {Relation(c['relation'])}"
 
 
 def _names(items: Sequence[str]) -> str:
@@ -229,9 +229,9 @@ def answer_markdown(result: Mapping[str, Any], pair: Sequence[str] = ("C3", "C1"
     size = "" if not is_reduced(result) else f" (a reduced run: {size_text(result)})"
     over = (f"{n} odometry-noise members" if not size else size.strip(" ()"))
     s1 = (f"On the primary robot {a}'s believed-pose cost is "
-          f"{Relation(base['sinusoid']['outcome'])} than {b}'s on the sinusoid by "
+          f"{Relation(base['sinusoid']['relation'])} than {b}'s on the sinusoid by "
           f"{difference_text(base['sinusoid'], suffix=' m² s')} and "
-          f"{Relation(base['curvature']['outcome'])} on the circles by "
+          f"{Relation(base['curvature']['relation'])} on the circles by "
           f"{difference_text(base['curvature'], suffix=' m² s')}, pair by pair over {over}.")
     acc = [(e, _split_of(result, e, key)) for e in _NAMES]
     s2 = ("" if any(x["share_before"] is None for _, x in acc) else
@@ -269,7 +269,7 @@ def _physics_sentence(result: Mapping[str, Any], key: str) -> str:
              else "there is no penalty")
     return (f" On the physics robot's nominal cell, with the same gains and noise members, "
             f"{there}: {a} − {b} on the sinusoid is {stable(c['diff'])} ({_interval(c)}: "
-            f"{Relation(c['outcome'])}), and {rank}.")
+            f"{Relation(c['relation'])}), and {rank}.")
 
 
 def pairs_markdown(result: Mapping[str, Any]) -> str:
@@ -299,7 +299,7 @@ def _steady_removal(result, s: Mapping[str, Any]) -> str:
     def mm(f):
         c = s["comparisons"][f]
         return (f"C2 {stable(1000 * c['mean_a'])} mm, C1 {stable(1000 * c['mean_b'])} mm: "
-                f"{Relation(c['outcome'])}")
+                f"{Relation(c['relation'])}")
     if ans["kind"] == "no penalty":
         return "there is no excess to explain"
     if ans["kind"] == "none":
@@ -319,7 +319,7 @@ def c2_sentence(result: Mapping[str, Any]) -> str:
     base = s["comparisons"]["primary"]
     head = (f"C2's steady-state error on the sinusoid, {stable(1000 * base['mean_a'])} mm "
             f"against C1's {stable(1000 * base['mean_b'])} mm (believed pose, t ≥ "
-            f"{result['params']['t_s']:g} s; C2 − C1: {Relation(base['outcome'])}): "
+            f"{result['params']['t_s']:g} s; C2 − C1: {Relation(base['relation'])}): "
             + _steady_removal(result, s))
     circles = [k for k in st if k.startswith("curvature/")]
     if not circles:
@@ -376,7 +376,7 @@ def summary_lines(result: Mapping[str, Any]) -> list[str]:
             st = result["explanation"][exp][key]
             for vid, c in per.items():
                 word = st["statuses"].get(vid, {}).get("status", "baseline")
-                lines.append(f"{exp} {key} {vid}: {stable(c['diff'])} {Relation(c['outcome'])}"
+                lines.append(f"{exp} {key} {vid}: {stable(c['diff'])} {Relation(c['relation'])}"
                              f" ({word})")
             ans = st["answer"]
             lines.append(f"{exp} {key} answer: {ans['kind']}: "
