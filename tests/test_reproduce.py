@@ -61,7 +61,7 @@ def test_a_rerun_selects_the_declaring_notebooks_and_their_downstream():
     declaring = {"fig02-05_monte_carlo", "mce_repeatability", "mce_optimum_gap",
                  "tutorial_own_controller", "study_order_n", "map_c4", "map_mce_grid"}
     downstream = {"fig07-10_sinusoid", "fig11-14_curvature", "study_sensitivity", "claims",
-                  "animation_sinusoid", "map_physics", "page_one"}
+                  "animation_sinusoid", "map_physics", "page_one", "study_why_c3"}
     assert set(sel) == (declaring | downstream) & set(REG.present())
     assert "fig02-05_monte_carlo" in sel and "claims" in sel and "fig07-10_sinusoid" in sel
     assert "robot_model" not in sel and "tab2_controllers" not in sel
