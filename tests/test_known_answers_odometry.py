@@ -11,8 +11,10 @@ measured from the same rim speeds and the body's yaw.  So
     ψ̇_odo / ψ̇ = b_robot / b_cal:
 
 1 when the calibration matches the robot, ``1/1.1 = 0.9091`` (−9.09 %) with a declared
-track 10 % too long.  A heading increment computed with a track 1 % off would put the
-matched ratio at 0.990.
+track 10 % too long.  The firmware turns ``(u, r)`` into the wheel-speed difference
+``r·b_cal``, so the robot turns at ``r·b_cal/b_robot`` (1.1 r with the long track) while
+the odometry believes ``r``, the commanded turn, whatever the calibration.  A heading
+increment computed with a track 1 % off would put the matched ratio at 0.990.
 """
 
 from __future__ import annotations
@@ -63,7 +65,9 @@ def turns() -> dict[str, dict[str, float]]:
 
 def test_matched_calibration_gives_the_true_yaw_rate(turns):
     t = turns["matched"]
-    assert t["true"] == pytest.approx(SPEED / RADIUS, rel=0.01)      # a steady turn
+    # the firmware's setpoints ω_R,L = (u ± r·b_cal/2)/R with b_cal = b_robot turn the
+    # robot at the commanded rate u/ρ
+    assert t["true"] == pytest.approx(SPEED / RADIUS, rel=2e-3)
     assert t["odometry"] == pytest.approx(t["true"], rel=2e-3)
     # the EKF without gyro or fixes is dead reckoning: the same heading
     assert t["ekf"] == pytest.approx(t["odometry"], rel=1e-12)
@@ -75,6 +79,10 @@ def test_a_declared_ten_percent_track_mismatch_is_off_by_one_over_1_1(turns):
     t = turns["long"]
     expected = 1.0 / 1.1                       # b_robot / (1.1 b_robot): −9.09 %
     assert t["odometry"] / t["true"] == pytest.approx(expected, rel=2e-3)
+    # the wheel-speed difference r·1.1·b_robot turns the robot 10 % faster than commanded,
+    # while the odometry, dividing by the same long track, believes the commanded turn
+    assert t["true"] == pytest.approx(1.1 * SPEED / RADIUS, rel=2e-3)
+    assert t["odometry"] == pytest.approx(SPEED / RADIUS, rel=2e-3)
     # the same ratio from the track this run's robot turned with
     assert t["odometry"] / t["true"] == pytest.approx(t["b_robot"] / t["b_cal"], rel=1e-6)
 
@@ -87,3 +95,4 @@ def test_default_calibration_is_off_by_the_robots_slip(turns):
     ratio = t["odometry"] / t["true"]
     assert ratio == pytest.approx(t["b_robot"] / t["b_cal"], rel=1e-6)
     assert 1.0 < ratio < 1.005
+    assert t["odometry"] == pytest.approx(SPEED / RADIUS, rel=2e-3)
