@@ -180,3 +180,24 @@ def test_gyro_and_fix_defaults():
     src = parameters.load()
     assert "rad/s (standard deviation per 100 ms sample)" in src["gyro"]["units"]["noise"]
     assert (src["fix"]["units"]["rate"], src["fix"]["units"]["sigma"][:2]) == ("Hz", "m ")
+
+
+def test_quantisation_variance_is_the_modelled_one():
+    # each count rounds the accumulated travel: a cycle's increment carries the
+    # difference of two independent rounding errors, each uniform on ±tick/2
+    # (variance tick²/12), so tick²/6 per wheel — the variance the EKF is given
+    o = odometry.Odometry(velocity_noise=0.0, distance_bias=0.0, heading_bias=0.0)
+    tick = 2 * math.pi * 0.111 / 1500
+    assert o.wheel_sigma(0.1) == pytest.approx(tick / math.sqrt(6), rel=1e-15)
+    noisy = odometry.Odometry(velocity_noise=0.014, distance_bias=0.0, heading_bias=0.0)
+    assert noisy.wheel_sigma(0.1) == pytest.approx(math.hypot(0.0014, tick / math.sqrt(6)),
+                                                   rel=1e-15)
+    n = 200_000
+    rng = np.random.default_rng(3)
+    o.reset(np.zeros((n, 3)), 0.1, rng)
+    o.measure(rng.uniform(0.0, 0.05, n), rng.uniform(-0.1, 0.1, n), rng)
+    ds, dpsi = rng.uniform(0.0, 0.05, n), rng.uniform(-0.1, 0.1, n)
+    ds_m, dpsi_m = o.measure(ds, dpsi, rng)
+    Q = odometry.increment_covariance(o.wheel_sigma(0.1), o.track)
+    assert np.var(ds_m - ds) == pytest.approx(Q[0, 0], rel=0.02)
+    assert np.var(dpsi_m - dpsi) == pytest.approx(Q[1, 1], rel=0.02)
