@@ -34,20 +34,22 @@ VERDICTS_V2 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED,
                Outcome.INDISTINGUISHABLE_HERE)
 VERDICTS_V1 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED)
 
-#: The map (book chapter and section) that explains a claim that did not reproduce.
+#: What explains a claim that did not reproduce: a chapter (``/maps``) or a label of the
+#: "why C3" study (``why-c3-…``), and the words of the link.
 MAPS: dict[str, tuple[str, str]] = {
     "table1_minima": ("/maps", "where Table 1's magnitudes are reachable (start pose × plant)"),
     "table1_gains": ("/maps", "the limit cycle at Table 1's gains"),
     "c2_under_c1_min": ("/maps", "the MCE over start pose × plant"),
     "mce_c3_below": ("/maps", "the MCE over start pose × plant"),
     "mce_ordering": ("/maps", "the limit cycle and the MCE over start pose × plant"),
-    "curvature_c4_vs_c3": ("/maps", "C4 read fairly"),
-    "curvature_c5_worst": ("/maps", "C4 read fairly"),
-    "sinusoid_c3_lowest": ("/maps", "the limit cycle (C3's heading stiffness)"),
-    "curvature_c3_lowest": ("/maps", "the limit cycle (C3's heading stiffness)"),
-    "curvature_steady_state": ("/maps", "the limit cycle (why the MCE gives C2 a small kψ)"),
+    "curvature_c4_vs_c3": ("why-c3-c4-offset", "what C4's axle offset costs"),
+    "curvature_c5_worst": ("why-c3-c4-offset", "what C4's axle offset costs"),
+    "sinusoid_c3_lowest": ("why-c3-sinusoid", "why C3 does not win on the sinusoid"),
+    "curvature_c3_lowest": ("why-c3-curvature", "why C3 does not win on the circles"),
+    "curvature_steady_state": ("why-c3-c2-steady", "where C2's steady-state error comes from"),
     "order_effect_experiments": ("/maps", "the limit cycle (the MCE's gains under the limit)"),
 }
+
 
 #: Short forms of the verdicts in the wide sensitivity grid.
 ABBREVIATIONS = {Outcome.REPRODUCED: "R", Outcome.PARTLY: "P", Outcome.NOT_REPRODUCED: "N",
@@ -71,8 +73,9 @@ def _old(v: Verdict, version: str) -> str:
 
 def _map_link(v: Verdict) -> str:
     if v.verdict != Outcome.REPRODUCED and v.id in MAPS:
-        doc, what = MAPS[v.id]
-        return f"{{doc}}`{what} <{doc}>`"
+        target, what = MAPS[v.id]
+        role = "doc" if target.startswith("/") else "ref"
+        return f"{{{role}}}`{what} <{target}>`"
     return ""
 
 
@@ -88,14 +91,18 @@ def _counts(verdicts: Sequence[Verdict], kinds: Sequence[Outcome]) -> str:
 def counts_markdown(v3: Sequence[Verdict], v2: Sequence[Verdict],
                     v1: Sequence[Verdict]) -> str:
     """Page one's first line: the counts under v3, with the frozen v2 and v1 records'
-    beside."""
+    beside (each labelled with its version)."""
+    from .versions import live_rule
+
+    rule = live_rule()
     moved = len(moves(v3, v2))
-    return (f"Of the paper's **{len(v3)} claims** (criteria v3), "
-            + _counts(v3, VERDICTS_V3) + " — *undecided here*: the data cannot tell (an "
-            "interval overlaps the margin of 1 % or 1 mm RMS, or the edge of the claimed "
-            "size). Under criteria v2 (a frozen record of the reference results) the same "
+    return (f"Of the paper's **{len(v3)} claims**, judged by the current criteria (v3), "
+            + _counts(v3, VERDICTS_V3) + " — [*undecided here*](#glossary-undecided-here): "
+            f"the data cannot tell (an interval overlaps the margin of "
+            f"{100 * rule.rel_min:g} % or {1000 * rule.floor_rms:g} mm RMS, or the edge of the "
+            "claimed size). Older criteria, kept as frozen records: under v2 the same "
             "claims were " + _counts(v2, VERDICTS_V2)
-            + f"; under v1 (fixed before any result; a frozen record, {len(v1)} rows) "
+            + f"; under v1 (fixed before any result; {len(v1)} rows) "
             + _counts(v1, VERDICTS_V1)
             + f". {moved} {'verdict' if moved == 1 else 'verdicts'} moved from v2 to v3 "
             "(criteria revised after the v2 verdicts were seen; each move and its reason in "
@@ -117,13 +124,13 @@ def compact_table_markdown(verdicts: Sequence[Verdict],
     ``extra = (header, {claim id: Markdown})`` adds a column after the verdict (the
     claims chapter's "On the physics robot"); a claim it does not name gets "—".
     """
-    head = ["Claim", "Paper", "Ours", "Verdict (and the map behind it)"]
+    head = ["Claim", "Paper", "Ours", "Verdict (and what explains it)"]
     if extra is not None:
         head.append(extra[0])
     rows = []
     for v in verdicts:
         row = [cell(v.short), cell(v.paper), cell(v.ours),
-               f"**{v.verdict}**" + (f" — map: {_map_link(v)}" if _map_link(v) else "")]
+               f"**{v.verdict}**" + (f" — why: {_map_link(v)}" if _map_link(v) else "")]
         if extra is not None:
             row.append(extra[1].get(v.id, "—"))
         rows.append(row + [cell(_old(v, "v2")), cell(_old(v, "v1"))])
@@ -229,7 +236,9 @@ def details_markdown(verdicts: Sequence[Verdict], section: Mapping[str, Any],
                               f"{o.verdict} — {o.reason}"]
         link = _map_link(v)
         if link:
-            lines += ["", f"**The map that explains it**: {link} (chapter {{doc}}`/maps`)."]
+            where = MAPS[v.id][0]
+            chapter = "{doc}`/maps`" if where.startswith("/") else "{doc}`/why_c3`"
+            lines += ["", f"**What explains it**: {link} (chapter {chapter})."]
         lines += ["", ":::", ""]
         blocks.append("\n".join(lines))
     return "\n".join(blocks)
