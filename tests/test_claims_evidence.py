@@ -150,15 +150,16 @@ def cases():
                               {"C1": 2.0, "C2": 2.0, "C3": 2.0},
                               {"C1": 0.2, "C2": 0.1, "C3": 0.05}, 0.2),
          "The paper says Table 1's minima are C1 0.173, C2 0.124 and C3 0.072; we measured "
-         "minima of C1 2.00, C2 2.00 and C3 2.00, off by up to 3.90 × 10³ %, with ratios to "
+         "minima of C1 2.00, C2 2.00 and C3 2.00, up to 40.0 times the paper's, with ratios to "
          "C1 of 1.00 and 1.00 against the paper's 0.500 and 0.250 (±20 % allowed), so the "
          "verdict is not reproduced."),
         (Table1GainsEvidence("Table 1's gains are the best gains", N,
                              (GainsRow("C1", 2.02, 2.0, {"kpsi": (0.5, 4.5)}),
                               GainsRow("C2", 4.0, 2.0, {"kx": (1.0, 2.0)})), 0.05),
          "The paper says Table 1's gains are the best gains; we measured a cost at Table 1's "
-         "gains, on the MCE's own setting, of +1.00 % (C1) and +100 % (C2) against our MCE "
-         "minimum (within 5 % allowed), so the verdict is not reproduced."),
+         "gains, on the MCE's own setting, against our MCE minimum, of 1.00 % above it (C1) "
+         "and 100 % above it (C2) (allowed: within 5 % of it), so the verdict is not "
+         "reproduced."),
         (FractionEvidence("in general all of C2's costs lie under C1's minimum", P, "C2",
                           "C1", 1000, 2.31, 0.6, 0.1, 0.01, 0.001, 0.9, 0.5),
          "The paper says in general all of C2's costs lie under C1's minimum; we measured "
@@ -168,8 +169,9 @@ def cases():
         (SampleSizeEvidence("eq. 20 asks for 1,000 simulations", N, 656, 1000, 0.01, 0.007,
                             0.00089),
          "The paper says eq. 20 asks for 1,000 simulations; we computed N = 656 from eq. 20 "
-         "at δ = 0.01 and ε = 0.007, while 1,000 simulations correspond to δ = 0.000890, so "
-         "the verdict is not reproduced."),
+         "at δ = 0.01 and ε = 0.007, while 1,000 simulations correspond to δ = 0.000890 "
+         "(1,000 ≥ 656: the paper's sample still suffices), so the verdict is not "
+         "reproduced."),
         (ConvergenceEvidence("every tracking error converges exponentially", R, 12, 12, 12,
                              {"C1": 1.0, "C2": 0.935}, (), {}, 0.95),
          "The paper says every tracking error converges exponentially; we measured 12 of 12 "
@@ -198,7 +200,7 @@ def cases():
 def test_known_sentence_of_each_kind(ev, sentence):
     assert ev.sentence() == sentence
     assert "\n" not in ev.reason() and len(ev.reason()) <= 200
-    for banned in ("kpsi", "direction:", "?"):
+    for banned in ("kpsi", "direction:", "?", "× 10³ %", "CPhi", "+-"):
         assert banned not in ev.sentence()
 
 

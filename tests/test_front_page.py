@@ -87,8 +87,11 @@ def test_claim_rows_link_their_blocks(tmp_path):
     low, n = _verdicts(tmp_path)
     md = fp.claims_markdown([n, low])
     assert "[Theorem 1: N = 1,000](#claim-sample-size)" in md
-    assert n.evidence.reason() in md and "N = 656 from eq. 20" in md
-    assert "C3 vs C1: C3 is 5.00 % higher than C1" in md            # the deciding pair
+    # each row is the evidence's plain sentence, not its raw one-line reason
+    assert n.evidence.sentence() in md and low.evidence.sentence() in md
+    assert "N = 656 from eq. 20" in md and "1,000 ≥ 656: the paper's sample still suffices" in md
+    assert "C3's cost 5.00 % above C1's (95 % interval" in md        # the deciding pair
+    assert "C3 vs C1:" not in md and "?" not in md
     assert f"**{low.verdict}**" in md and low.verdict == "not reproduced"
     assert "{doc}" in fp.claims_markdown([n], anchors=False)
     from dataclasses import replace as _replace
@@ -105,3 +108,38 @@ def test_forest_rows_by_section(tmp_path):
     assert fp.forest_rows([low, n], "mce") == []        # sample size: Section 4.2, no effect
     with pytest.raises(ValueError, match="group must be"):
         fp.forest_rows([low], "nowhere")
+
+
+def test_glossary_defines_every_linked_term_with_the_rules_numbers():
+    from wmrcore.outcome import IntervalRule
+
+    g = fp.glossary_markdown(IntervalRule(rel_min=0.02, floor_rms=0.003), tube=0.1,
+                             n_trials=500)
+    line = fp.terms_line()
+    for label, term in fp.GLOSSARY_TERMS:
+        assert f"({label})=" in g and f"**{term}** —" in g
+        assert f"[{term}](#{label})" in line
+    assert "2 % of the second controller's mean" in g and "3 mm of RMS" in g
+    assert "10 cm around" in g and "500 random gain draws" in g
+    assert "1 % of the second" in fp.glossary_markdown()        # the live rule by default
+
+
+def test_physics_sentence_names_each_changed_verdict():
+    from types import SimpleNamespace
+
+    cell = {"anchor": "physics-cell-a", "friction": 1.0, "key": "k", "latency": 0,
+            "mismatch": 0.0}
+    grid = {"design": "full", "calibration_mismatch": [0.0], "friction": [1.0, 0.5],
+            "latency": [0]}
+    res = {"claims": ["a", "b"], "ensemble": 4, "grid": grid,
+           "cells": [{"cell": cell, "verdicts": {"a": {"verdict": "reproduced"},
+                                                 "b": {"verdict": "not reproduced"}}},
+                     {"cell": {**cell, "friction": 0.5, "anchor": "physics-cell-b"},
+                      "verdicts": {"a": {"verdict": "reproduced"},
+                                   "b": {"verdict": "reproduced"}}}]}
+    vs = [SimpleNamespace(id="a", short="A", verdict="reproduced"),
+          SimpleNamespace(id="b", short="B", verdict="reproduced")]
+    text = fp.physics_sentence(res, vs)
+    assert "keeps 1 of the 2 Section 5 verdicts" in text
+    assert "“B” is not reproduced there (reproduced on the primary robot; 1 of 2 cells" in text
+    assert "“A”" not in text

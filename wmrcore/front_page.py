@@ -10,8 +10,11 @@ the notebook ``page_one`` writes the snippets that ``book/intro.md`` includes.
   rule's :meth:`~wmrcore.outcome.IntervalRule.standing` over the noise ensemble);
 * :func:`finding_markdown` — the main finding: who ties for best, what C4's look-ahead
   offset costs, C2's steady-state error;
-* :func:`claims_markdown` — one row per claim: verdict, the evidence's one-line reason, a
-  link to its block in the claims chapter (anchor ``claim-<id>``).
+* :func:`claims_markdown` — one row per claim: verdict, the evidence's plain sentence, a
+  link to its block in the claims chapter (anchor ``claim-<id>``);
+* :func:`glossary_markdown`, :func:`terms_line` — the words page one uses, defined with the
+  numbers of the code, and linked before their first use;
+* :func:`physics_sentence` — what the physics robot's nominal cell does to the verdicts.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from .outcome import IntervalRule, Standing
 from .reporting import cell, markdown_table, stable
 
 __all__ = ["best_group", "finding_markdown", "claims_markdown", "reason_line",
+           "GLOSSARY_TERMS", "terms_line", "glossary_markdown", "physics_sentence",
            "FOREST_GROUPS", "forest_rows"]
 
 
@@ -108,7 +112,9 @@ def finding_markdown(sinusoid, curvature, *, offset: float, t_ss: float,
           f"{stable(rms['C2'])} mm on the sinusoid (believed pose, t ≥ {t_ss:g} s), against "
           f"{stable(lo)}–{stable(hi)} mm for "
           f"{_names(others)}.")
-    return s1 + " " + s2 + "\n"
+    s3 = ("Measured factor by factor: {ref}`what C4's offset costs <why-c3-c4-offset>`, "
+          "{ref}`where C2's steady-state error comes from <why-c3-c2-steady>`.")
+    return s1 + " " + s2 + " " + s3 + "\n"
 
 
 def reason_line(verdict: Verdict, limit: int = 170) -> str:
@@ -121,8 +127,9 @@ def reason_line(verdict: Verdict, limit: int = 170) -> str:
 
 def claims_markdown(verdicts: Sequence[Verdict], *, anchors: bool = True,
                     chapter: str = "/reproduction") -> str:
-    """One row per claim: the claim (linked to its block), the verdict, a one-line reason
-    (:func:`reason_line`).
+    """One row per claim: the claim (linked to its block), the verdict, and the evidence's
+    plain sentence (:meth:`~wmrcore.claims.evidence.Evidence.sentence`: what the paper
+    says, what we measured with its interval, the verdict word).
 
     ``anchors=False`` links the chapter instead of the claim's block (for a claims
     chapter without per-claim labels).
@@ -132,8 +139,96 @@ def claims_markdown(verdicts: Sequence[Verdict], *, anchors: bool = True,
         short = cell(v.short)
         link = (f"[{short}](#{anchor(v.id)})" if anchors  # MyST: a link to a label
                 else f"{short} ({{doc}}`details <{chapter}>`)")
-        rows.append([link, f"**{v.verdict}**", cell(reason_line(v))])
-    return markdown_table(["Claim", "Verdict", "Why, in one line"], rows)
+        rows.append([link, f"**{v.verdict}**", cell(" ".join(v.sentence().split()))])
+    return markdown_table(["Claim", "Verdict", "In one sentence"], rows)
+
+
+#: The words page one uses without explaining them in place: (label, term), in the order
+#: of :func:`glossary_markdown`.
+GLOSSARY_TERMS: tuple[tuple[str, str], ...] = (
+    ("glossary-believed-pose", "believed pose"), ("glossary-margin", "margin"),
+    ("glossary-undecided-here", "undecided here"), ("glossary-mce", "MCE"),
+    ("glossary-mm-rms", "mm RMS"), ("glossary-tube", "5 cm tube"),
+    ("glossary-tv", "TV(r)"))
+
+
+def terms_line() -> str:
+    """One line that links every glossary term (placed before their first use)."""
+    return ("Words used below: " + ", ".join(f"[{t}](#{label})" for label, t in GLOSSARY_TERMS)
+            + " (defined at the end of this section).\n")
+
+
+def glossary_markdown(rule: IntervalRule | None = None, *, tube: float | None = None,
+                      n_trials: int | None = None) -> str:
+    """Page one's glossary, each term under its label (:data:`GLOSSARY_TERMS`); every
+    number from the code: the interval rule (:func:`wmrcore.claims.live_rule`), the tube
+    radius of :func:`wmrcore.metrics.tube_entry` and the paper's MCE size
+    (:data:`wmrcore.mce.theorem1.N_PAPER`)."""
+    import inspect
+
+    from .mce.theorem1 import N_PAPER
+    from .metrics import tube_entry
+
+    rule = live_rule() if rule is None else rule
+    tube = inspect.signature(tube_entry).parameters["radius"].default if tube is None else tube
+    n_trials = N_PAPER if n_trials is None else n_trials
+    level = f"{100 * rule.level:g} %"
+    text = {
+        "believed pose": "the pose the robot estimates from its odometry, the one its "
+        "controller acts on and the only one the paper's robot could measure. Every "
+        "verdict reads the cost on it; the true pose of the simulated robot drifts away "
+        "from it, and the experiments chapter shows both.",
+        "margin": f"how close two mean costs must be to count as equal: the larger of "
+        f"{100 * rule.rel_min:g} % of the second controller's mean and the cost "
+        f"difference that {1000 * rule.floor_rms:g} mm of RMS position error makes at its "
+        f"level. A pair is *lower* or *higher* when the {level} interval of its paired "
+        "difference (the same odometry-noise member for both controllers) lies clear of "
+        "the margin, and *equal* when it lies inside.",
+        "undecided here": f"the verdict when a {level} interval overlaps the edge of the "
+        "margin, or of the size the paper states: the data cannot tell.",
+        "MCE": f"the paper's Monte Carlo experiment (Section 4): {n_trials:,} random gain "
+        "draws per controller, each run once; the draw of lowest cost gives the "
+        "controller's gains (Table 1).",
+        "mm RMS": "the root-mean-square distance between the robot and the reference "
+        "point over a run, in millimetres; the steady-state claims take it over the last "
+        "part of the run only.",
+        "5 cm tube": f"the band of {100 * tube:g} cm around the reference path; a "
+        "controller enters it at the time after which its position error stays inside "
+        "to the end of the run.",
+        "TV(r)": "the total variation of the commanded turn rate r (the sum of its "
+        "changes from one control cycle to the next); the oscillation test sets it "
+        "against the reference's own, TV(r_ref).",
+    }
+    out = []
+    for label, term in GLOSSARY_TERMS:
+        out += [f"({label})=", f"**{term}** — {text[term]}", ""]
+    return "\n".join(out)
+
+
+def physics_sentence(result, verdicts: Sequence[Verdict]) -> str:
+    """One sentence on the physics robot: how many of the Section 5 verdicts its nominal
+    cell keeps, which it changes and how robust each change is over the study's cells
+    (``result``: the stored physics study, :func:`wmrcore.maps.physics.stored_study`)."""
+    from .maps.physics import deciding_cell
+    from .maps.physics_report import changes, size_text
+
+    primary = {v.id: str(v.verdict) for v in verdicts}
+    short = {v.id: v.short for v in verdicts}
+    ids = list(result["claims"])
+    moved = changes(result, primary)
+    head = (f"On the physics robot (a physics-engine Pioneer 3-AT with wheels, friction "
+            f"and slip; {size_text(result)}), the nominal cell keeps "
+            f"{len(ids) - len(moved)} of the {len(ids)} Section 5 verdicts")
+    if not moved:
+        return head + ".\n"
+    parts = []
+    for m in moved:
+        d = deciding_cell(result, m["id"])
+        note = f"; {m['note']}" if m["note"] else ""
+        parts.append(f"“{short.get(m['id'], m['id'])}” is {m['physics']} there "
+                     f"({m['primary']} on the primary robot; {d['holds_in']} of {d['of']} "
+                     f"cells give {d['nominal_verdict']}{note})")
+    return head + "; " + "; ".join(parts) + ".\n"
 
 
 #: Which claims each forest plot shows, by the section the paper makes them in.

@@ -21,6 +21,10 @@ __all__ = ["Table1MinimaEvidence", "Table1GainsEvidence", "GainsRow", "FractionE
            "OscillationEvidence", "OscillationRow"]
 
 
+#: From this ratio up a sentence says "n times" instead of a percentage (+900 % and more).
+_TIMES = 10.0
+
+
 @register
 @dataclass(frozen=True)
 class Table1MinimaEvidence(Evidence):
@@ -59,8 +63,11 @@ class Table1MinimaEvidence(Evidence):
 
     def measured(self) -> str:
         r = self.ratios()
+        worst = max(self.minima[k] / self.paper[k] for k in self.paper)
+        off = (f"up to {stable(worst)} times the paper's" if worst >= _TIMES else
+               f"off by up to {pct(self.worst())}")
         return (f"minima of {names(f'{k} {stable(v)}' for k, v in self.minima.items())}, "
-                f"off by up to {pct(self.worst())}, with ratios to C1 of "
+                f"{off}, with ratios to C1 of "
                 f"{names(stable(o) for o, _ in r.values())} against the paper's "
                 f"{names(stable(p) for _, p in r.values())} (±{100 * self.rel_tol:.0f} % "
                 "allowed)")
@@ -106,9 +113,13 @@ class Table1GainsEvidence(Evidence):
                         for g, (lo, hi) in r.argmin_spread.items()) for r in self.rows))
 
     def measured(self) -> str:
-        return ("a cost at Table 1's gains, on the MCE's own setting, of "
-                + names(f"{pct(r.rel, sign=True)} ({r.controller})" for r in self.rows)
-                + f" against our MCE minimum (within {100 * self.rel_tol:.0f} % allowed)")
+        def one(r: GainsRow) -> str:
+            if 1.0 + r.rel >= _TIMES:
+                return f"{stable(1.0 + r.rel)} times it ({r.controller})"
+            return f"{pct(abs(r.rel))} {'above' if r.rel >= 0 else 'below'} it ({r.controller})"
+        return ("a cost at Table 1's gains, on the MCE's own setting, against our MCE "
+                "minimum, of " + names(one(r) for r in self.rows)
+                + f" (allowed: within {100 * self.rel_tol:.0f} % of it)")
 
 
 @register
@@ -176,7 +187,10 @@ class SampleSizeEvidence(Evidence):
     def measured(self) -> str:
         return (f"N = {self.n:,} from eq. 20 at δ = {self.delta:g} and ε = {self.epsilon:g}, "
                 f"while {self.paper_n:,} simulations correspond to δ = "
-                f"{stable(self.delta_for_paper_n)}")
+                f"{stable(self.delta_for_paper_n)}"
+                + (f" ({self.paper_n:,} ≥ {self.n:,}: the paper's sample still suffices)"
+                   if self.paper_n >= self.n else
+                   f" ({self.paper_n:,} < {self.n:,}: the paper's sample is too small)"))
 
 
 @register
