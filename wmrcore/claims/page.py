@@ -20,6 +20,7 @@ from ..reporting import cell, markdown_table, stable
 from .engine import Verdict
 from .evidence_orderings import OrderingEvidence, SteadyEvidence
 from .evidence_sizes import ImprovementEvidence, RatioEvidence, size_words
+from .render import typeset
 
 __all__ = ["MAPS", "VERDICTS_V3", "VERDICTS_V2", "VERDICTS_V1", "anchor", "counts_markdown",
            "summary_markdown", "compact_table_markdown", "details_markdown",
@@ -241,7 +242,7 @@ def details_markdown(verdicts: Sequence[Verdict], section: Mapping[str, Any],
             lines += ["", f"**What explains it**: {link} (chapter {chapter})."]
         lines += ["", ":::", ""]
         blocks.append("\n".join(lines))
-    return "\n".join(blocks)
+    return typeset("\n".join(blocks))
 
 
 def criteria_version_markdown(section: Mapping[str, Any]) -> str:
@@ -260,7 +261,7 @@ def criteria_version_markdown(section: Mapping[str, Any]) -> str:
         ins = ", ".join(f"`{i}`" for i in c["inputs"]) or "none (eq. 20)"
         lines.append(f"- **{c['short']}** ({c['where']}; inputs {ins}): "
                      f"{c['criterion']['text']}")
-    return "\n".join(lines) + "\n"
+    return typeset("\n".join(lines) + "\n")
 
 
 def erratum_markdown(section: Mapping[str, Any], verdicts: Sequence[Verdict]) -> str:
@@ -269,7 +270,7 @@ def erratum_markdown(section: Mapping[str, Any], verdicts: Sequence[Verdict]) ->
     now = {v.id: v for v in verdicts}
     out = []
     for e in section.get("errata", []):
-        out += [f"**Erratum {e['id']}** — declared {e['declared']}, **{e['label'].lower()}**. "
+        out += [f"**Erratum {e['id']}** — declared {e['declared']}, *{e['label'].lower()}*. "
                 f"{e['reason']}", "", f"*Before*: {e['before']}", "", f"*After*: {e['after']}",
                 ""]
         if "closing_note" in e:
@@ -282,7 +283,7 @@ def erratum_markdown(section: Mapping[str, Any], verdicts: Sequence[Verdict]) ->
                      cell(m["reason"])] for m in moved]
             out += [markdown_table(["Claim", "before the erratum", "after", "today",
                                     "why it moved"], rows), ""]
-    return "\n".join(out).rstrip() + "\n" if out else "No erratum.\n"
+    return typeset("\n".join(out).rstrip() + "\n") if out else "No erratum.\n"
 
 
 def moves(v3: Sequence[Verdict], v2: Sequence[Verdict]) -> list[dict[str, str]]:
@@ -312,8 +313,9 @@ def moves_markdown(v3: Sequence[Verdict], v2: Sequence[Verdict]) -> str:
     if not m:
         return "No verdict moved from v2 to v3.\n"
     rows = [[cell(x["short"]), x["v2"], f"**{x['v3']}**", cell(x["reason"])] for x in m]
-    return (f"{len(m)} of {len(v3)} verdicts moved from criteria v2 (frozen record) to v3:\n\n"
-            + markdown_table(["Claim", "v2 verdict", "Verdict", "Why it moved"], rows))
+    return typeset(f"{len(m)} of {len(v3)} verdicts moved from criteria v2 (frozen record) "
+                   "to v3:\n\n"
+                   + markdown_table(["Claim", "v2 verdict", "Verdict", "Why it moved"], rows))
 
 
 def sensitivity_markdown(sens: Mapping[str, Any], verdicts: Sequence[Verdict],

@@ -71,4 +71,5 @@ def criteria_markdown(registry: Mapping[str, Any] | None = None) -> str:
         inputs = ", ".join(f"`{i}`" for i in c["inputs"]) or "none (computed from eq. 20)"
         lines.append(f"- **{c['short']}** ({c['where']}; inputs {inputs}): "
                      f"{c['criterion']['text']}")
-    return "\n".join(lines) + "\n"
+    from .render import typeset  # render imports this module
+    return typeset("\n".join(lines) + "\n")
