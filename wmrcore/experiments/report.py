@@ -7,6 +7,8 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from .. import metrics
+from ..outcome import IntervalRule
+from ..paired import mean_interval
 from ..reporting import markdown_table
 from .costs import CostTable
 from .runner import STEADY_START
@@ -45,51 +47,74 @@ def _source_note(sources: Mapping[str, str], plant: str) -> str:
             + ("**placeholder gains** (the MCE result did not exist when this ran)"
                if mce.startswith("placeholder") else f"`{mce}`")
             + f"; Table 1 gains: {sources.get('table1', '')}. "
-            "Cost = CΦ of eq. 23 on the true axle centre; estimate = on the pose the robot "
-            "believed; point a = C4's control point.")
+            "Cost = CΦ of eq. 23 [m² s] at the axle centre; point a = C4's control point "
+            "(true pose, headline run).")
     return note
 
 
-def _noise_cells(e: CostSummary) -> list[str]:
+#: Level of the interval of a mean in the tables: the interval rule's (the verdicts').
+LEVEL = IntervalRule().level
+
+
+def _believed(table: CostTable, experiment: str, case: str, gainset: str, controller: str
+              ) -> tuple[str, str]:
+    """The believed-pose cost the verdicts read: the ensemble mean and its Student-t
+    interval at :data:`LEVEL` (the one run, and "–", without an ensemble)."""
+    if not table.members(experiment, case, gainset):
+        return _fmt(table.get(experiment, case, gainset, controller, "headline",
+                              "cost_believed")), "–"
+    ens = table.ensemble(experiment, case, gainset, "cost_believed", [controller])
+    m, ci = mean_interval(ens[controller], LEVEL)
+    return _fmt(m), "–" if ci is None else f"{ci[0]:.4f}–{ci[1]:.4f}"
+
+
+def _true_cells(e: CostSummary) -> list[str]:
     if e.mean is None:
-        return ["–", "–", "–"]
-    return [_fmt(e.noise_free), _fmt(e.mean), f"{e.q05:.3f}–{e.q95:.3f}"]
+        return [_fmt(e.headline), "–"]
+    return [_fmt(e.mean), f"{e.q05:.3f}–{e.q95:.3f}"]
 
 
-_NOISE_NOTE = (" Every controller sees the same odometry noise (common random numbers): the "
-               "headline run (one typical member of the ensemble) and every ensemble member. "
-               "*Noise-free*: odometry off, "
-               "the controller sees the true pose.")
+_NOISE_NOTE = (" Every controller sees the same odometry noise (common random numbers) in "
+               "every ensemble member. *Noise-free*: odometry off, the controller sees the "
+               "true pose.")
+_WHICH = ("The first columns are what the verdicts judge: the cost on the pose the robot "
+          "believed, the mean over the odometry-noise ensemble with its "
+          f"{100 * LEVEL:g} % interval; the true pose (the simulated robot's actual pose) "
+          "stands beside, with its 5–95 % range over the ensemble.")
 
 
 def costs_markdown(table: CostTable, sources: Mapping[str, str], plant: str,
                    experiment: str = "sinusoid", case: str = "all") -> str:
-    """The sinusoid cost table (both gain sets) as a Markdown table, from the cost table."""
-    header = ["gains", "controller", "headline run (true pose)", "headline run (estimate)",
-              "C4 point a", "noise-free", "mean over noise seeds", "5–95 %"]
-    rows = [[gs, c, _fmt(e.headline), _fmt(e.believed), _fmt(e.control_point),
-             *_noise_cells(e)]
+    """The sinusoid cost table (both gain sets) as a Markdown table, from the cost table:
+    the believed-pose mean with its interval first, the true pose beside."""
+    header = ["gains", "controller", "believed pose: mean", f"{100 * LEVEL:g} % interval",
+              "true pose: mean", "true pose: 5–95 %", "noise-free", "C4 point a"]
+    rows = [[gs, c, *_believed(table, experiment, case, gs, c), *_true_cells(e),
+             _fmt(e.noise_free), _fmt(e.control_point)]
             for gs, per in summaries(table, experiment, case).items() for c, e in per.items()]
-    return markdown_table(header, rows) + "\n" + _source_note(sources, plant) + _NOISE_NOTE + "\n"
+    return (markdown_table(header, rows) + "\n" + _WHICH + " " + _source_note(sources, plant)
+            + _NOISE_NOTE + "\n")
 
 
 def curvature_costs_markdown(table: CostTable, sources: Mapping[str, str], plant: str,
                              cases: Sequence[str], experiment: str = "curvature") -> str:
     """The curvature cost table (per circle and summed, both gain sets) as Markdown;
-    ``cases``: the circles' keys (the summed case ``"sum"`` is added)."""
+    ``cases``: the circles' keys (the summed case ``"sum"`` is added).  Believed pose
+    first (per circle the mean, summed the mean with its interval), the true pose's sum
+    beside."""
     keys = [*cases, "sum"]
     per = {k: summaries(table, experiment, k) for k in keys}
-    noisy = bool(table.members(experiment, "sum", "mce"))
-    f = "mean" if noisy else "headline"
-    header = ["gains", "controller", *(f"R = {k} m" if k != "sum" else "sum" for k in keys),
-              "sum, noise-free", "sum, headline run", "sum, C4 point a (headline)"]
-    rows = [[gs, c, *(_fmt(per[k][gs][c].value(f)) for k in keys),
-             _fmt(s.noise_free), _fmt(s.headline), _fmt(s.control_point)]
-            for gs, t in per["sum"].items() for c, s in t.items()]
-    what = ("Per circle and summed: mean over the odometry-noise seeds of the true-pose cost."
-            if noisy else "Costs on the true pose.")
-    return (markdown_table(header, rows) + "\n" + _source_note(sources, plant) + " " + what
-            + (_NOISE_NOTE if noisy else "") + "\n")
+    header = ["gains", "controller", *(f"believed, R = {k} m" for k in cases),
+              "believed pose, sum: mean", f"{100 * LEVEL:g} % interval",
+              "true pose, sum: mean", "sum, noise-free", "sum, C4 point a (headline)"]
+    rows = []
+    for gs, t in per["sum"].items():
+        for c, s in t.items():
+            circles = [_believed(table, experiment, k, gs, c)[0] for k in cases]
+            rows.append([gs, c, *circles, *_believed(table, experiment, "sum", gs, c),
+                         _true_cells(s)[0], _fmt(s.noise_free), _fmt(s.control_point)])
+    return (markdown_table(header, rows) + "\n" + _WHICH + " " + _source_note(sources, plant)
+            + _NOISE_NOTE + "\n")
 
 
 def steady_state_markdown(table: Any, experiment: str, cases: Sequence[str],

@@ -34,6 +34,11 @@ JUDGED_BARS: tuple[tuple[int, str, str, str], ...] = (
 )
 
 
+#: A 5–95 % range shorter than this fraction of the panel's highest value is not drawn
+#: (it would be hidden under the bar's edge); the legend says so instead.
+VISIBLE_WHISKER = 0.05
+
+
 def _bar_values(table, experiment: str, case: str, gainset: str, ctrls: list[str],
                 quantity: str, run: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(mean, q05, q95) per controller (a single run: all three equal)."""
@@ -99,6 +104,11 @@ def plot_judged_costs(table, experiment: str, case: str = "all", *, gainset: str
             continue
         mean, lo, hi = _bar_values(table, experiment, case, gainset, ctrls, q, run)
         err = None if np.allclose(lo, hi) else np.vstack([mean - lo, hi - mean])
+        if err is not None and "whiskers" in lab:
+            spread = float(np.max((hi - lo) / np.maximum(np.max(hi), 1e-300)))
+            if spread < VISIBLE_WHISKER:           # narrower than a line: say so, not draw
+                lab = lab.replace("whiskers 5–95 %", "5–95 % too narrow to draw")
+                err = None
         ax = axes[panel]
         ax.bar(xs + off, mean, wd, yerr=err, capsize=2, ecolor="0.3", **kw)
         ax.add_patch(Rectangle((0, 0), 0, 0, label=lab, **px))
