@@ -325,7 +325,8 @@ def sensitivity_markdown(sens: Mapping[str, Any], verdicts: Sequence[Verdict],
     v2 record's)."""
     short = {v.id: v.short for v in verdicts}
     keys = list(sens["grid"])
-    legend = ", ".join(f"{a} = {k}" for k, a in ABBREVIATIONS.items())
+    shown = {Outcome(sens["grid"][k][cid]) for k in keys for cid in short}
+    legend = ", ".join(f"{a} = {k}" for k, a in ABBREVIATIONS.items() if k in shown)
     rows = []
     for cid in short:
         vals = [ABBREVIATIONS[Outcome(sens["grid"][k][cid])] for k in keys]

@@ -378,7 +378,8 @@ def mce_grid_markdown(grid: MCEGrid) -> str:
         for c in with_t1:
             for k in paper.INTERPOLATION:
                 for g in c.minima[k]["at_edge"]:
-                    count[f"{g} of {k}"] = count.get(f"{g} of {k}", 0) + 1
+                    name = f"{g.replace('kpsi', 'kψ')} of {k}"
+                    count[name] = count.get(name, 0) + 1
         parts.append(
             f"{len(edge)} of the {3 * len(with_t1)} arg-mins of C1–C3 have a gain above "
             f"{100 * float(prm.get('at_edge', 0.95)):.0f} % of the box's upper bound"
