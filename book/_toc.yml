@@ -20,6 +20,9 @@ chapters:
   - file: figure_map
   - file: api
   - file: source
+  - file: claim_details
+  - file: criteria_records
+  - file: physics_cells
   - file: appendix
     sections:
       - file: notebooks/robot_model

@@ -120,9 +120,9 @@ def test_the_notebook_prints_the_current_verdicts():
 
 
 def test_built_chapter_agrees(built_book):
-    """The built chapter (the scratch copy's book, conftest.py) titles every claim block
-    with its current verdict, and with no other."""
-    page_html = (built_book / "reproduction.html").read_text(encoding="utf-8")
+    """The built appendix of the claims (the scratch copy's book, conftest.py) titles every
+    claim block with its current verdict, and with no other."""
+    page_html = (built_book / "claim_details.html").read_text(encoding="utf-8")
     text = html.unescape(re.sub(r"<[^>]+>", "", page_html))
     text = text.replace("\u2019", "'")          # Sphinx's smart quotes: C1’s -> C1's
     for short, word in WORD.items():

@@ -82,7 +82,8 @@ def test_toc_order_and_existing_chapters_only():
     assert book.CHAPTERS == ("model_controllers", "convergence", "robot_model",
                              "monte_carlo", "experiments", "maps", "reproduction", "why_c3",
                              "errata", "studies", "own_controller", "rerunning", "reproducibility",
-                             "figure_map", "api", "source")
+                             "figure_map", "api", "source", "claim_details",
+                             "criteria_records", "physics_cells")
     text = book.toc()
     for ch in book.CHAPTERS:
         present = (paths.BOOK / f"{ch}.md").is_file()

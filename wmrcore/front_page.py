@@ -155,7 +155,7 @@ GLOSSARY_TERMS: tuple[tuple[str, str], ...] = (
 def terms_line() -> str:
     """One line that links every glossary term (placed before their first use)."""
     return ("Words used below: " + ", ".join(f"[{t}](#{label})" for label, t in GLOSSARY_TERMS)
-            + " (defined at the end of this section).\n")
+            + " (defined below the claims).\n")
 
 
 def glossary_markdown(rule: IntervalRule | None = None, *, tube: float | None = None,

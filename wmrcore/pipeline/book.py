@@ -34,7 +34,7 @@ ROOT = paths.REPO_ROOT
 CHAPTERS: tuple[str, ...] = (
     "model_controllers", "convergence", "robot_model", "monte_carlo", "experiments", "maps",
     "reproduction", "why_c3", "errata", "studies", "own_controller", "rerunning", "reproducibility",
-    "figure_map", "api", "source",
+    "figure_map", "api", "source", "claim_details", "criteria_records", "physics_cells",
 )
 
 #: The worked example of the chapter "Rerunning": the sinusoid experiment on the ideal
