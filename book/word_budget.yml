@@ -1,7 +1,7 @@
 # Word budget of each page of the built book: the words of its article text (the main
 # column, code blocks left out), counted by tests/test_word_budget.py on _build/html.
 # Issue 30 asks the main chapters for at most about 20,000 words in all; the budgets below
-# are today's counts with a little room (measured 2026-12-25: 37,204 words in the main
+# are today's counts with a little room (measured 2026-12-25: 37,283 words in the main
 # chapters, from 59,223 before the per-claim blocks, the criteria texts, the v1/v2 records
 # and the per-cell physics tables moved to appendix pages). Lower them as chapters shrink;
 # a page over its budget, or a page not named here, fails the test.
