@@ -69,6 +69,14 @@ def test_non_finite_cost_is_chaotic(monkeypatch):
     np.testing.assert_array_equal(flags, [False, True, True])
 
 
+def test_nan_nudged_cost_is_chaotic(monkeypatch):
+    # a nudged cost that is NaN (a run that blew up) flags its trial, as the docstring says
+    monkeypatch.setattr(chaos, "evaluate",
+                        lambda c, g, *, x0, progress, **s: np.array([1.0, np.nan]))
+    flags = chaos.chaotic_trials("C1", np.ones((2, 3)), np.array([1.0, 1.0]))
+    np.testing.assert_array_equal(flags, [False, True])
+
+
 def test_the_chapter_states_the_codes_threshold():
     # the definition: "… by $10^{-12}$ m … changes its cost … by more than $10^{-6}$
     # relative"

@@ -80,7 +80,8 @@ def chaotic_trials(controller: str | Controller, gains: NDArray[np.float64],
         moved = x0 + sign * perturbation * np.array([1.0, 1.0, 0.0])
         other = evaluate(controller, gains, x0=moved.tolist(), progress=False, **sim)
         with np.errstate(invalid="ignore"):
-            change = np.fmax(change, np.abs(other - base))
+            # np.maximum, not np.fmax: a NaN nudged cost must stay NaN (and flag the trial)
+            change = np.maximum(change, np.abs(other - base))
     bad = ~np.isfinite(base) | ~np.isfinite(change)
     return bad | (change > threshold * np.abs(base))
 
