@@ -146,16 +146,29 @@ def legibility_metadata(fig, dpi: float | None = None) -> dict[str, str]:
     return {MIN_FONT_KEY: f"{min_font_pt(fig):.2f}", DPI_KEY: f"{d:g}"}
 
 
-def save_figure(fig, name: str, outdir: str | Path) -> Path:
+def save_figure(fig, name: str, outdir: str | Path, phone: bool = True) -> Path:
     """Save ``fig`` as ``<outdir>/<name>.png`` (name should start with ``figNN_``).
 
     PNG metadata carries no timestamp, so the same figure gives the same bytes. It does
     carry the smallest font size of the figure and its resolution
     (:func:`legibility_metadata`): the book sizes each image from them so that no text is
     shown smaller than :data:`LEGIBLE_PX`, and its browser test checks it.
+
+    With ``phone`` (the default), a figure too wide to be legible in a phone's column
+    also gets ``<name>.phone.png``, its panels stacked in one column
+    (:func:`wmrcore.plotting.phone.save_phone_variant`); the book serves it on phones.
     """
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     path = out / (name if name.endswith(".png") else name + ".png")
-    fig.savefig(path, metadata={"Software": None, **legibility_metadata(fig)})
+    meta = legibility_metadata(fig)
+    fig.savefig(path, metadata={"Software": None, **meta})
+    if phone:
+        from PIL import Image
+
+        from .phone import save_phone_variant
+
+        with Image.open(path) as im:
+            width = im.width
+        save_phone_variant(fig, path, float(meta[MIN_FONT_KEY]), float(meta[DPI_KEY]), width)
     return path
