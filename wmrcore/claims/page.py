@@ -34,19 +34,23 @@ VERDICTS_V2 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED,
                Outcome.INDISTINGUISHABLE_HERE)
 VERDICTS_V1 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED)
 
-#: The map (book chapter and section) that explains a claim that did not reproduce.
+#: The map that explains a claim that did not reproduce: the label of its section (or
+#: paragraph) in the maps chapter, and what it shows.
 MAPS: dict[str, tuple[str, str]] = {
-    "table1_minima": ("/maps", "where Table 1's magnitudes are reachable (start pose × plant)"),
-    "table1_gains": ("/maps", "the limit cycle at Table 1's gains"),
-    "c2_under_c1_min": ("/maps", "the MCE over start pose × plant"),
-    "mce_c3_below": ("/maps", "the MCE over start pose × plant"),
-    "mce_ordering": ("/maps", "the limit cycle and the MCE over start pose × plant"),
-    "curvature_c4_vs_c3": ("/maps", "C4 read fairly"),
-    "curvature_c5_worst": ("/maps", "C4 read fairly"),
-    "sinusoid_c3_lowest": ("/maps", "the limit cycle (C3's heading stiffness)"),
-    "curvature_c3_lowest": ("/maps", "the limit cycle (C3's heading stiffness)"),
-    "curvature_steady_state": ("/maps", "the limit cycle (why the MCE gives C2 a small kψ)"),
-    "order_effect_experiments": ("/maps", "the limit cycle (the MCE's gains under the limit)"),
+    "table1_minima": ("maps-table1-reachable",
+                      "where Table 1's magnitudes are reachable (start pose × plant)"),
+    "table1_gains": ("maps-c2-c3-oscillate", "the limit cycle at Table 1's gains"),
+    "c2_under_c1_min": ("maps-mce-grid", "the MCE over start pose × plant"),
+    "mce_c3_below": ("maps-mce-grid", "the MCE over start pose × plant"),
+    "mce_ordering": ("maps-limit-cycle", "the limit cycle and the MCE over start pose × plant"),
+    "curvature_c4_vs_c3": ("maps-c4-fair", "C4 read fairly"),
+    "curvature_c5_worst": ("maps-c4-fair", "C4 read fairly"),
+    "sinusoid_c3_lowest": ("maps-heading-stiffness", "the limit cycle (C3's heading stiffness)"),
+    "curvature_c3_lowest": ("maps-heading-stiffness", "the limit cycle (C3's heading stiffness)"),
+    "curvature_steady_state": ("maps-mce-gains",
+                               "the limit cycle (why the MCE gives C2 a small kψ)"),
+    "order_effect_experiments": ("maps-mce-gains",
+                                 "the limit cycle (the MCE's gains under the limit)"),
 }
 
 #: Short forms of the verdicts in the wide sensitivity grid.
@@ -71,8 +75,8 @@ def _old(v: Verdict, version: str) -> str:
 
 def _map_link(v: Verdict) -> str:
     if v.verdict != Outcome.REPRODUCED and v.id in MAPS:
-        doc, what = MAPS[v.id]
-        return f"{{doc}}`{what} <{doc}>`"
+        label, what = MAPS[v.id]
+        return f"{{ref}}`{what} <{label}>`"
     return ""
 
 
