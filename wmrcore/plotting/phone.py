@@ -35,6 +35,8 @@ PHONE_MAX_WIDTH_PX = 600
 _SAFETY = 0.93
 #: layouts tried before the last one is kept (each narrows by what was too wide)
 _TRIES = 4
+#: the narrowest phone variant tried [in]
+_MIN_WIDTH_IN = 3.0
 #: tick labels longer than this [characters] wrap in the phone variant
 _WRAP = 26
 
@@ -68,15 +70,31 @@ def _panels(fig) -> list[list]:
     return [cells[k] for k in sorted(cells, key=lambda k: k[:4])]
 
 
-def _fit_legend(leg, width_px: float, renderer) -> None:
-    """Fewest rows of ``leg`` that keep it inside ``width_px``."""
-    n = len(leg.legend_handles)
-    if n == 0:
+def _fit_legend(leg, width_px: float, dpi: float, renderer) -> None:
+    """Replace the figure legend ``leg`` by one with the most columns (at most its own)
+    that keep it inside ``width_px``, its labels wrapped where one alone is wider
+    (matplotlib builds a legend's box once, so ``set_ncols`` alone would not move its
+    entries); an axes legend is left as it is."""
+    fig = leg.get_figure(root=False)
+    handles = list(leg.legend_handles)
+    if not handles or leg.axes is not None or leg not in fig.legends:
         return
-    for ncol in range(min(n, max(1, leg._ncols)), 0, -1):
-        leg.set_ncols(ncol)
-        if leg.get_window_extent(renderer).width <= width_px:
+    labels = [t.get_text() for t in leg.texts]
+    fs = leg._fontsize
+    title = leg.get_title().get_text()
+    where = {"upper": "outside upper center", "right": "outside right upper",
+             "left": "outside left upper"}.get(leg._outside_loc or "", "outside lower center")
+    char_px = 0.55 * fs * dpi / 72.0
+    chars = max(12, int((width_px - 4 * fs * dpi / 72.0) / char_px))
+    labels = [textwrap.fill(t, chars) if len(t) > chars else t for t in labels]
+    ncols = min(len(handles), max(1, leg._ncols))
+    leg.remove()
+    for ncol in range(ncols, 0, -1):
+        new = fig.legend(handles, labels, loc=where, ncol=ncol, fontsize=fs,
+                         title=title or None, title_fontsize=fs)
+        if ncol == 1 or new.get_window_extent(renderer).width <= width_px:
             return
+        new.remove()
 
 
 def stacked_copy(fig, font_pt: float, dpi: float, width_in: float | None = None):
@@ -134,9 +152,9 @@ def stacked_copy(fig, font_pt: float, dpi: float, width_in: float | None = None)
         if any(len(t) > _WRAP for t in labels):
             ax.set_yticks(ax.get_yticks(), [textwrap.fill(t, _WRAP) for t in labels])
     renderer = new.canvas.get_renderer()
-    for leg in [*new.legends, *(ax.get_legend() for ax in new.axes)]:
+    for leg in list(new.legends):
         if leg is not None:
-            _fit_legend(leg, width_in * new.dpi, renderer)
+            _fit_legend(leg, width_in * new.dpi, new.dpi, renderer)
     engine = new.get_layout_engine()
     if engine is not None and engine.__class__.__name__ == "TightLayoutEngine":
         new.tight_layout()
@@ -176,6 +194,8 @@ def save_phone_variant(fig, path: str | Path, font_pt: float, dpi: float,
         # bbox_inches="tight" kept text outside the axes (long tick labels, a legend
         # beside the axes): narrow the figure by what is too wide and lay it out again
         legible = saved_px * LEGIBLE_PX / (pt * d / 72.0)
-        width_in *= _SAFETY * PHONE_COLUMN_PX / legible
+        if width_in <= _MIN_WIDTH_IN:
+            break           # narrower would leave the axes no room: keep this layout
+        width_in = max(_MIN_WIDTH_IN, width_in * _SAFETY * PHONE_COLUMN_PX / legible)
     out.write_bytes(buf.getvalue())
     return out
