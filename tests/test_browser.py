@@ -12,6 +12,10 @@ Checks, on the book built once per session (fixture ``built_book``, conftest.py)
 * screenshots of the intro, the MCE chapter and the experiments chapter are written to
   ``_build/screenshots/`` for a reviewer.
 
+The checks at a phone's 390 px and at 1400 px over every chapter (page width, figures
+against the page Contents box, phone figures, claim links, internal links; issue 31) are
+in ``tests/test_browser_widths.py``, which uses this module's helpers.
+
 The Chromium tests are marked ``browser`` and skip, saying why, where /usr/bin/chromium
 is absent; the text checks need no browser.
 """

@@ -5,7 +5,11 @@
 ``W`` pixels wide whose smallest text is ``s`` pixels in the file shows that text at
 9 px or more (:data:`wmrcore.plotting.style.LEGIBLE_PX`) whenever it is displayed at
 least ``W · 9 / s`` CSS pixels wide. On ``html-page-context`` every ``<img>`` whose
-PNG carries the record gets that width as its ``min-width`` (and the class ``wmr-legible``);
+PNG carries the record gets that width as its ``min-width`` (CSS variable
+``--wmr-legible``; class ``wmr-legible``). Where the notebook also saved a phone variant
+``<name>.phone.png`` (panels stacked, :mod:`wmrcore.plotting.phone`), the image is wrapped
+in a ``<picture>`` whose ``<source>`` serves it on screens up to 600 px, with its own
+legible width (``--wmr-legible-phone``): one figure, one caption;
 ``book/_static/wmr.css`` lets the figure scroll sideways inside its column where the
 column (a phone) is narrower, instead of shrinking the text below 9 px; on wide screens a
 figure wider than :data:`WIDE_PX` (class ``wmr-wide``) extends into the right margin,
@@ -16,6 +20,7 @@ from __future__ import annotations
 
 import math
 import re
+import shutil
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +28,10 @@ from PIL import Image
 
 from wmrcore.plotting.style import DPI_KEY, LEGIBLE_PX, MIN_FONT_KEY
 
+#: the phone variant of ``<name>.png`` (:mod:`wmrcore.plotting.phone`), served on screens
+#: up to PHONE_MAX_PX wide
+PHONE_SUFFIX = ".phone.png"
+PHONE_MAX_PX = 600
 #: a figure whose legible width exceeds this [CSS px] (about the text column at 1400 px)
 #: gets the class ``wmr-wide``: on wide screens it extends into the right margin
 WIDE_PX = 720
@@ -58,14 +67,32 @@ def _size_images(app: Any, pagename: str, templatename: str, context: dict,
         src = sources.get(Path(m.group(1)).name)
         if src is None:
             return tag
-        w = legible_width(Path(app.srcdir) / src)
+        png = Path(app.srcdir) / src
+        w = legible_width(png)
         if w is None or "wmr-legible" in tag:
             return tag
-        tag = tag.replace("<img ", f'<img style="min-width: {w}px" data-legible-width="{w}" ',
-                          1)
-        if 'class="' in tag:
-            return tag.replace('class="', 'class="wmr-legible ', 1)
-        return tag.replace("<img ", '<img class="wmr-legible" ', 1)
+        phone = png.with_name(png.stem + PHONE_SUFFIX)
+        wp = legible_width(phone) if phone.is_file() else None
+        style = f"--wmr-legible: {w}px" + (f"; --wmr-legible-phone: {wp}px" if wp else "")
+        attrs = f'style="{style}" data-legible-width="{w}" data-source="{src}" '
+        if wp:
+            attrs += f'data-legible-phone="{wp}" '
+        tag = tag.replace("<img ", f"<img {attrs}", 1)
+        tag = (tag.replace('class="', 'class="wmr-legible ', 1) if 'class="' in tag
+               else tag.replace("<img ", '<img class="wmr-legible" ', 1))
+        if not wp:
+            return tag
+        # the phone variant beside the image in _images/, served by a media query
+        # (named after the image's name in _images, which Sphinx numbers when two
+        # figures share a file name: ext_x.png and ext_x1.png for the full-size run's)
+        name = Path(m.group(1)).stem + PHONE_SUFFIX
+        dest = Path(app.builder.outdir) / "_images" / name
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        if not dest.is_file() or dest.read_bytes() != phone.read_bytes():
+            shutil.copyfile(phone, dest)
+        url = m.group(1)[: -len(Path(m.group(1)).name)] + name
+        return (f'<picture><source media="(max-width: {PHONE_MAX_PX}px)" srcset="{url}">'
+                f"{tag}</picture>")
 
     body = _IMG.sub(repl, body)
 
@@ -76,6 +103,8 @@ def _size_images(app: Any, pagename: str, templatename: str, context: dict,
         head = m.group(1)
         head = (head.replace('class="', 'class="wmr-wide ', 1) if 'class="' in head
                 else head.replace("<figure", '<figure class="wmr-wide"', 1))
+        # the figure's own legible width, from which wmr.css sizes it on wide screens
+        head = head.replace("<figure", f'<figure style="--wmr-legible: {max(ws)}px"', 1)
         return head + m.group(0)[len(m.group(1)):]
 
     context["body"] = _FIGURE.sub(widen, body)
