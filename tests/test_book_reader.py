@@ -149,7 +149,8 @@ window.addEventListener("load", function () {
     var imgs = document.querySelectorAll("article img");
     for (var i = 0; i < imgs.length; i++) {
       var im = imgs[i];
-      out.imgs.push({src: im.getAttribute("src"), natural: im.naturalWidth,
+      out.imgs.push({src: im.getAttribute("src"), current: im.currentSrc || "",
+                     natural: im.naturalWidth,
                      shown: im.getBoundingClientRect().width});
     }
     var node = document.createElement("pre");
@@ -226,6 +227,10 @@ def test_figure_text_legible(window: str, built_book: Path, tmp_path: Path):
             src = im["src"] or ""
             if "/_static/" in src or src.startswith("data:") or not src.endswith(".png"):
                 continue
+            # a <picture> may serve the phone variant (<name>.phone.png) in its place:
+            # measure the image shown, with its own font record
+            if (im.get("current") or "").endswith(".phone.png"):
+                src = src.rsplit("/", 1)[0] + "/" + im["current"].rsplit("/", 1)[1]
             png = (built_book / page).parent / src
             rec = _font_record(png)
             if rec is None:
