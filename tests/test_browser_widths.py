@@ -249,8 +249,18 @@ def test_phone_page_not_wider_than_viewport(name: str, built_book: Path, tmp_pat
 FULL_SIZE_PREFIX = "figures/full/"
 
 
+#: Figures left out for as long as they have no phone variant: single panels crowded with
+#: labels, whose stacked layout does not reach 9 px text in the column
+#: (wmrcore.plotting.phone writes none for them); they scroll inside their column, as
+#: every figure did before. Named here so that the list is read, not grown silently.
+NO_PHONE_LAYOUT = frozenset({"ext_order_n_cost.png", "ext_map_mce_grid_table1.png",
+                             "ext_map_physics_verdicts.png"})
+
+
 def _full_size_without_phone(f: dict) -> bool:
-    return f["source"].startswith(FULL_SIZE_PREFIX) and not f["has_phone"]
+    if f["has_phone"]:
+        return False
+    return f["source"].startswith(FULL_SIZE_PREFIX) or f["name"] in NO_PHONE_LAYOUT
 
 
 # ------------------------------------------------------------------ 1400 px

@@ -78,3 +78,13 @@ def test_small_figure_gets_none_and_a_stale_one_is_removed(tmp_path):
                                                (600, float("nan"), False)])
 def test_needs_phone(width, pt, expected):
     assert phone.needs_phone(width, pt, 130.0) is expected
+
+
+def test_no_phone_variant_where_no_layout_is_legible(tmp_path):
+    """A figure whose text alone is wider than the phone's column at 9 px (here one line
+    of 120 characters) gets no phone variant rather than an illegible one."""
+    fig, _ = _grid(1, 3)
+    fig.text(0.0, 0.5, "x" * 120, fontsize=9)
+    path = save_figure(fig, "fig95_crowded", tmp_path)
+    assert _legible(path) > phone.PHONE_COLUMN_PX
+    assert not phone.phone_path(path).exists()

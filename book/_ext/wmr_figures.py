@@ -26,6 +26,7 @@ from typing import Any
 
 from PIL import Image
 
+from wmrcore.plotting.phone import PHONE_COLUMN_PX
 from wmrcore.plotting.style import DPI_KEY, LEGIBLE_PX, MIN_FONT_KEY
 
 #: the phone variant of ``<name>.png`` (:mod:`wmrcore.plotting.phone`), served on screens
@@ -73,6 +74,8 @@ def _size_images(app: Any, pagename: str, templatename: str, context: dict,
             return tag
         phone = png.with_name(png.stem + PHONE_SUFFIX)
         wp = legible_width(phone) if phone.is_file() else None
+        if wp is not None and wp > PHONE_COLUMN_PX:
+            wp = None           # not legible in a phone's column either: not served
         style = f"--wmr-legible: {w}px" + (f"; --wmr-legible-phone: {wp}px" if wp else "")
         attrs = f'style="{style}" data-legible-width="{w}" data-source="{src}" '
         if wp:

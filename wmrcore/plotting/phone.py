@@ -166,8 +166,9 @@ def stacked_copy(fig, font_pt: float, dpi: float, width_in: float | None = None)
 def save_phone_variant(fig, path: str | Path, font_pt: float, dpi: float,
                        width_px: float) -> Path | None:
     """Write ``<name>.phone.png`` beside ``path`` when the figure needs one
-    (:func:`needs_phone`); returns its path, or None (an older phone variant of the same
-    name is removed, so the book never serves a stale one)."""
+    (:func:`needs_phone`) and a stacked layout of it is legible in the column; returns its
+    path, or None (an older phone variant of the same name is removed, so the book never
+    serves a stale one)."""
     out = phone_path(path)
     if not needs_phone(width_px, font_pt, dpi) or not math.isfinite(font_pt):
         out.unlink(missing_ok=True)
@@ -197,5 +198,10 @@ def save_phone_variant(fig, path: str | Path, font_pt: float, dpi: float,
         if width_in <= _MIN_WIDTH_IN:
             break           # narrower would leave the axes no room: keep this layout
         width_in = max(_MIN_WIDTH_IN, width_in * _SAFETY * PHONE_COLUMN_PX / legible)
+    if needs_phone(saved_px, pt, d):
+        # no layout of this figure reaches 9 px in the column (a single panel crowded
+        # with labels): no phone variant, the figure scrolls in the column as before
+        out.unlink(missing_ok=True)
+        return None
     out.write_bytes(buf.getvalue())
     return out
