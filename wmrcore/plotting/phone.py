@@ -16,6 +16,7 @@ import io
 import math
 import pickle
 import textwrap
+import warnings
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -179,18 +180,23 @@ def save_phone_variant(fig, path: str | Path, font_pt: float, dpi: float,
 
     width_in = None
     for _ in range(_TRIES):
-        new = stacked_copy(fig, font_pt, dpi, width_in)
-        try:
-            meta = legibility_metadata(new, dpi)
-            buf = io.BytesIO()
-            new.savefig(buf, format="png", dpi=dpi, metadata={"Software": None, **meta})
-            width_in = float(new.get_size_inches()[0])
-        finally:
-            plt.close(new)
+        # a layout that matplotlib could not fit (axes collapsed to nothing) is a failed
+        # attempt, recorded here rather than printed into the notebook
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            new = stacked_copy(fig, font_pt, dpi, width_in)
+            try:
+                meta = legibility_metadata(new, dpi)
+                buf = io.BytesIO()
+                new.savefig(buf, format="png", dpi=dpi, metadata={"Software": None, **meta})
+                width_in = float(new.get_size_inches()[0])
+            finally:
+                plt.close(new)
+        collapsed = any("collapsed" in str(w.message) for w in caught)
         with Image.open(io.BytesIO(buf.getvalue())) as im:
             saved_px = im.width
         pt, d = float(meta[MIN_FONT_KEY]), float(meta[DPI_KEY])
-        if not needs_phone(saved_px, pt, d):
+        if not needs_phone(saved_px, pt, d) and not collapsed:
             break
         # bbox_inches="tight" kept text outside the axes (long tick labels, a legend
         # beside the axes): narrow the figure by what is too wide and lay it out again
@@ -198,7 +204,7 @@ def save_phone_variant(fig, path: str | Path, font_pt: float, dpi: float,
         if width_in <= _MIN_WIDTH_IN:
             break           # narrower would leave the axes no room: keep this layout
         width_in = max(_MIN_WIDTH_IN, width_in * _SAFETY * PHONE_COLUMN_PX / legible)
-    if needs_phone(saved_px, pt, d):
+    if collapsed or needs_phone(saved_px, pt, d):
         # no layout of this figure reaches 9 px in the column (a single panel crowded
         # with labels): no phone variant, the figure scrolls in the column as before
         out.unlink(missing_ok=True)
