@@ -35,20 +35,22 @@ VERDICTS_V2 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED,
                Outcome.INDISTINGUISHABLE_HERE)
 VERDICTS_V1 = (Outcome.REPRODUCED, Outcome.PARTLY, Outcome.NOT_REPRODUCED)
 
-#: What explains a claim that did not reproduce: a chapter (``/maps``) or a label of the
-#: "why C3" study (``why-c3-…``), and the words of the link.
+#: What explains a claim that did not reproduce: the label of its section (or paragraph)
+#: in the maps chapter or in the "why C3" study (``why-c3-…``), and the words of the link.
 MAPS: dict[str, tuple[str, str]] = {
-    "table1_minima": ("/maps", "where Table 1's magnitudes are reachable (start pose × plant)"),
-    "table1_gains": ("/maps", "the limit cycle at Table 1's gains"),
-    "c2_under_c1_min": ("/maps", "the MCE over start pose × plant"),
-    "mce_c3_below": ("/maps", "the MCE over start pose × plant"),
-    "mce_ordering": ("/maps", "the limit cycle and the MCE over start pose × plant"),
+    "table1_minima": ("maps-table1-reachable",
+                      "where Table 1's magnitudes are reachable (start pose × plant)"),
+    "table1_gains": ("maps-c2-c3-oscillate", "the limit cycle at Table 1's gains"),
+    "c2_under_c1_min": ("maps-mce-grid", "the MCE over start pose × plant"),
+    "mce_c3_below": ("maps-mce-grid", "the MCE over start pose × plant"),
+    "mce_ordering": ("maps-limit-cycle", "the limit cycle and the MCE over start pose × plant"),
     "curvature_c4_vs_c3": ("why-c3-c4-offset", "what C4's axle offset costs"),
     "curvature_c5_worst": ("why-c3-c4-offset", "what C4's axle offset costs"),
     "sinusoid_c3_lowest": ("why-c3-sinusoid", "why C3 does not win on the sinusoid"),
     "curvature_c3_lowest": ("why-c3-curvature", "why C3 does not win on the circles"),
     "curvature_steady_state": ("why-c3-c2-steady", "where C2's steady-state error comes from"),
-    "order_effect_experiments": ("/maps", "the limit cycle (the MCE's gains under the limit)"),
+    "order_effect_experiments": ("maps-mce-gains",
+                                 "the limit cycle (the MCE's gains under the limit)"),
 }
 
 
@@ -74,9 +76,8 @@ def _old(v: Verdict, version: str) -> str:
 
 def _map_link(v: Verdict) -> str:
     if v.verdict != Outcome.REPRODUCED and v.id in MAPS:
-        target, what = MAPS[v.id]
-        role = "doc" if target.startswith("/") else "ref"
-        return f"{{{role}}}`{what} <{target}>`"
+        label, what = MAPS[v.id]
+        return f"{{ref}}`{what} <{label}>`"
     return ""
 
 
