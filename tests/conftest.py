@@ -6,8 +6,12 @@ files into a temporary folder and runs the check there
 --check --book``): every notebook executed by papermill in the copy, its results compared
 number by number with the committed ``data/results``, then the copy's book built with
 ``jupyter-book build -W`` — one pipeline run serves both the book tests and the check.
-``built_book`` is that copy's HTML.  Set ``WMR_TEST_SKIP_BUILD=1`` to use an existing
-``_build/html`` instead (it must exist; the check is then skipped).
+``built_book`` is that copy's HTML.  Each notebook executes once: under nbval, whose
+verdicts ``tests/test_notebooks.py`` reads, and the check and the book use the executed
+copies.  Set ``WMR_TEST_SKIP_BUILD=1`` to use an existing ``_build/html`` instead (it
+must exist; the check is then skipped), or ``WMR_TEST_SCRATCH=DIR`` to reuse a scratch
+build an earlier session (or ``benchmarks/bench_test_phases.py``) left in ``DIR`` (its
+``.cache/scratch_check.json`` holds the check's status and output).
 
 ``tracked_tree_at_start`` is ``git status --porcelain`` (and a digest of ``git diff``) when
 the session started; the last test (``tests/test_zz_tracked_tree.py``, moved to the end of
@@ -17,6 +21,7 @@ the run) asserts the session left them unchanged.
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import subprocess
 from dataclasses import dataclass
@@ -74,14 +79,20 @@ def pytest_report_header(config):
 SCRATCH_TIMEOUT = 3600
 
 
+#: Fixtures that start the scratch build: a test that uses one is marked ``slow``, so that
+#: ``pytest -m "not slow"`` (the unit loop) never starts the build.
+SCRATCH_FIXTURES = frozenset({"built_book", "scratch_check", "built_html"})
+
+
+@pytest.hookimpl(tryfirst=True)      # before the ``-m`` selection reads the markers
 def pytest_collection_modifyitems(session, config, items):
     """The tracked-tree test runs last, whatever the order of collection; tests that need
-    the scratch build get :data:`SCRATCH_TIMEOUT`."""
+    the scratch build are ``slow`` and get :data:`SCRATCH_TIMEOUT`."""
     last = [i for i in items if i.nodeid.startswith("tests/test_zz_tracked_tree.py")]
     items[:] = [i for i in items if i not in last] + last
     for item in items:
-        if {"built_book", "scratch_check", "built_html"} & set(getattr(item, "fixturenames",
-                                                                       ())):
+        if SCRATCH_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.slow)
             item.add_marker(pytest.mark.timeout(SCRATCH_TIMEOUT))
 
 
@@ -112,17 +123,28 @@ class ScratchCheck:
 
 @pytest.fixture(scope="session")
 def scratch_check(tmp_path_factory) -> ScratchCheck:
-    """Every notebook executed in a scratch copy, checked against ``data/results``, and
-    the copy's book built (``python -m wmrcore reproduce --check --book``)."""
+    """Every notebook executed once, under nbval, in a scratch copy, checked against
+    ``data/results``, and the copy's book built from those executed copies (``python -m
+    wmrcore reproduce --check --book --nbval``)."""
     if os.environ.get("WMR_TEST_SKIP_BUILD"):
         if not (HTML / "intro.html").is_file():
             pytest.fail("WMR_TEST_SKIP_BUILD is set but _build/html/intro.html does not exist")
         return ScratchCheck(ROOT, None, "WMR_TEST_SKIP_BUILD: no check")
+    if os.environ.get("WMR_TEST_SCRATCH"):
+        root = Path(os.environ["WMR_TEST_SCRATCH"])
+        saved = root / ".cache" / "scratch_check.json"
+        if not saved.is_file():
+            pytest.fail(f"WMR_TEST_SCRATCH is set but {saved} does not exist")
+        rec = json.loads(saved.read_text(encoding="utf-8"))
+        return ScratchCheck(root, rec["status"], rec["log"])
     from wmrcore.pipeline.check import run_check
 
     root = tmp_path_factory.mktemp("scratch-repo")
     lines: list[str] = []
-    status = run_check(root, build=True, jobs=2, out=lines.append)
+    status = run_check(root, build=True, jobs=2, nbval=True, out=lines.append)
+    (root / ".cache").mkdir(parents=True, exist_ok=True)
+    (root / ".cache" / "scratch_check.json").write_text(
+        json.dumps({"status": status, "log": "\n".join(lines)}), encoding="utf-8")
     return ScratchCheck(root, status, "\n".join(lines))
 
 

@@ -233,6 +233,10 @@ def _add_reproduce(sub: Any) -> None:
     p.add_argument("--dry-run", action="store_true",
                    help="check everything, print the notebooks that would run with the "
                         "parameters each would receive, and exit (nothing written)")
+    p.add_argument("--nbval", action="store_true",
+                   help="execute the reference run's notebooks under nbval (the test "
+                        "suite's route: one execution compares the checked cells and "
+                        "makes the executed copies; verdicts in .cache/nbval/)")
     p.add_argument("--check", action="store_true",
                    help="re-execute every notebook in a scratch copy (--out DIR, default a "
                         "temporary folder) and compare its results with data/results number "
@@ -350,13 +354,14 @@ def run_reproduce(args: argparse.Namespace) -> int:
         if args.jobs < 1:
             raise UsageError(f"-j/--jobs must be >= 1, got {args.jobs}")
         before_writing(args)
-        return run_check(args.out, build=args.book, jobs=args.jobs, full=args.full)
+        return run_check(args.out, build=args.book, jobs=args.jobs, full=args.full,
+                         nbval=args.nbval)
     if not (args.list or args.dry_run):
         before_writing(args)
     build = True if args.book else (False if args.no_book else None)
     return reproduce(only=args.only, params_file=args.parameters, out_dir=args.out,
                      force=args.force, in_place=args.in_place, jobs=args.jobs, build=build,
-                     list_only=args.list, dry_run=args.dry_run)
+                     list_only=args.list, dry_run=args.dry_run, nbval=args.nbval)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -220,7 +220,7 @@ def _stderr(line: str) -> None:
 def reproduce(*, only: Sequence[str] | None = None, params_file: str | None = None,
               out_dir: str | None = None, force: bool = False, in_place: bool = False,
               jobs: int = 2, build: bool | None = None, list_only: bool = False,
-              dry_run: bool = False, registry: Registry | None = None,
+              dry_run: bool = False, nbval: bool = False, registry: Registry | None = None,
               executor: Executor | None = None, out: Callable[[str], None] = print,
               err: Callable[[str], None] = _stderr) -> int:
     """Run the pipeline (the ``reproduce`` command); returns the exit status.
@@ -244,6 +244,10 @@ def reproduce(*, only: Sequence[str] | None = None, params_file: str | None = No
     dry_run : bool
         Check everything, print the notebooks that would execute (and, for a rerun, the
         parameters each would receive), write nothing.
+    nbval : bool
+        Execute the reference run's notebooks under nbval
+        (:func:`~wmrcore.pipeline.execute.nbval_executor`: one execution both compares the
+        ``# NBVAL_CHECK_OUTPUT`` cells and makes the executed copy); not with ``-f``.
     registry, executor
         For tests (default: :data:`REGISTRY`, papermill).
     out : callable
@@ -267,6 +271,12 @@ def reproduce(*, only: Sequence[str] | None = None, params_file: str | None = No
         list_notebooks(reg, out)
         return 0
     only = _checked_options(reg, only, params_file, out_dir, in_place, jobs)
+    if nbval:
+        if params_file or in_place or executor is not None:
+            raise UsageError("--nbval executes a reference run (no -f, no --in-place)")
+        from .execute import nbval_executor
+
+        executor = nbval_executor
     present = reg.present()
     t0 = time.perf_counter()
 

@@ -37,11 +37,13 @@ from __future__ import annotations
 import json
 import os
 import re
+import resource
 import shutil
 import signal
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
@@ -242,8 +244,26 @@ def _in_copy(copy: Path, args: Sequence[str], module: Sequence[str] = ("wmrcore"
     return subprocess.CompletedProcess(cmd, proc.returncode, stdout, stderr)
 
 
+def _children_cpu() -> float:
+    """CPU seconds (user + system) of this process's finished children so far."""
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def _timed(what: str, out: Callable[[str], None], fn: Callable[[], subprocess.CompletedProcess[str]]
+           ) -> subprocess.CompletedProcess[str]:
+    """``fn()``, then one line ``check: WHAT took W s wall, C s CPU`` (CPU: user + system of
+    the subprocesses, the honest figure on a shared machine)."""
+    w0, c0 = time.perf_counter(), _children_cpu()
+    proc = fn()
+    out(f"check: {what} took {time.perf_counter() - w0:.1f} s wall, "
+        f"{_children_cpu() - c0:.1f} s CPU")
+    return proc
+
+
 def run_check(scratch: str | os.PathLike[str] | None = None, *, build: bool = False,
-              jobs: int = 2, full: bool = False, out: Callable[[str], None] = print) -> int:
+              jobs: int = 2, full: bool = False, nbval: bool = False,
+              out: Callable[[str], None] = print) -> int:
     """Rebuild every result in a scratch copy and compare it with ``data/results``.
 
     Parameters
@@ -259,6 +279,11 @@ def run_check(scratch: str | os.PathLike[str] | None = None, *, build: bool = Fa
         Also recompute the committed full-size studies in the copy
         (``python -m wmrcore.pipeline.full``, about half an hour on two cores) and compare
         each with ``data/results/full/<study>/data`` (:func:`check_full`).
+    nbval : bool
+        Execute the notebooks under nbval (``reproduce --nbval``): the same execution also
+        compares their checked cells with the committed ones, verdicts in
+        ``<scratch>/.cache/nbval/NAME.json`` (the test suite's route: each notebook
+        executes once for nbval, the check and the book).
 
     Returns
     -------
@@ -274,7 +299,8 @@ def run_check(scratch: str | os.PathLike[str] | None = None, *, build: bool = Fa
                          "repository or under runs/")
     scratch_copy(copy)
     out(f"check: re-executing every notebook in {copy}")
-    proc = _in_copy(copy, ["--force", "--no-book", "-j", str(jobs)])
+    args = ["--force", "--no-book", "-j", str(jobs), *(["--nbval"] if nbval else [])]
+    proc = _timed("executing the notebooks", out, lambda: _in_copy(copy, args))
     out(proc.stdout.rstrip())
     if proc.returncode != 0:
         out(f"check FAILED: the pipeline failed in the scratch copy\n{proc.stderr[-4000:]}")
@@ -283,7 +309,8 @@ def run_check(scratch: str | os.PathLike[str] | None = None, *, build: bool = Fa
     if full:
         status = max(status, check_full(copy, out=out)[0])
     if build:
-        proc = _in_copy(copy, ["-j", str(jobs)])
+        proc = _timed("the book (worked example and build)", out,
+                      lambda: _in_copy(copy, ["-j", str(jobs)]))
         out(proc.stdout.rstrip()[-2000:])
         if proc.returncode != 0:
             out(f"check: the book build in the scratch copy FAILED\n{proc.stderr[-4000:]}")

@@ -12,7 +12,8 @@ doit task ``nb:NAME`` (run through doit's Python API, ``DoitMain(ModuleTaskLoade
 * **targets** — its declared result files, figures and snippets, and its executed copy;
 * up-to-date: doit's default MD5 checker; a file that is a target of one task and a
   file_dep of another orders the two, so independent notebooks run side by side
-  (``num_process`` workers, threads: each task is a papermill subprocess).
+  (``num_process`` workers, threads: each task is a subprocess,
+  :mod:`~wmrcore.pipeline.execute`).
 
 The dependency database is ``<state>/doit.db`` (``.cache/`` for the reference run,
 ``runs/<name>/.cache/`` for a rerun).  Nothing is attributed by modification time and
@@ -23,10 +24,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import subprocess
-import sys
-import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -34,10 +31,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
-from .. import numerics, paths, store
-from .present import present_json
+from .. import paths, store
+from .execute import papermill_executor
 from .registry import Registry
 
 __all__ = ["Run", "RunOutcome", "Executor", "run_pipeline", "package_hash",
@@ -409,56 +404,3 @@ def run_pipeline(registry: Registry, selected: Sequence[str], run: Run, *, jobs:
     outcome.status = DoitMain(ModuleTaskLoader(ns), config_filenames=()).run(["run"])
     outcome.seconds = time.perf_counter() - t0
     return outcome
-
-
-# ------------------------------------------------------------------ execution
-
-def _kernel_env(run: Run) -> dict[str, str]:
-    """The kernel's environment: this process's, at the numeric pin
-    (:func:`wmrcore.numerics.environ`), with the run's output folder."""
-    env = numerics.environ()
-    env["PATH"] = str(Path(sys.executable).parent) + os.pathsep + env.get("PATH", "")
-    env["MPLBACKEND"] = "Agg"
-    env["WMR_NO_PROGRESS"] = "1"
-    env["PYTHONHASHSEED"] = "0"
-    if run.reference:
-        env.pop(paths.ENV_VAR, None)
-    else:
-        env[paths.ENV_VAR] = str(run.output_dir)
-    return env
-
-
-def papermill_executor(name: str, run: Run, params: Mapping[str, Any]
-                       ) -> tuple[bool, float, str]:
-    """Execute one notebook through papermill in a subprocess.
-
-    Kernel ``python3`` of the running environment at the numeric pin
-    (:mod:`wmrcore.numerics`), working directory the notebooks folder, ``WMR_OUTPUT_DIR``
-    set for a rerun; the executed copy is written atomically
-    (an interrupted run never leaves half of one).
-
-    Returns
-    -------
-    (ok, seconds, log tail)
-    """
-    src = run.notebooks_dir / f"{name}.ipynb"
-    dst = run.executed(name)
-    dst.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix="wmr-params-") as tmp:
-        pfile = Path(tmp) / "params.yaml"
-        pfile.write_text(yaml.safe_dump(store.to_jsonable(dict(params))), encoding="utf-8")
-        tmp_out = Path(tmp) / f"{name}.ipynb"
-        cmd = [sys.executable, "-m", "papermill", str(src), str(tmp_out), "-f", str(pfile),
-               "-k", "python3", "--cwd", str(run.notebooks_dir), "--no-progress-bar",
-               "--request-save-on-cell-execute"]
-        t0 = time.perf_counter()
-        proc = subprocess.run(cmd, cwd=ROOT, env=_kernel_env(run), capture_output=True,
-                              text=True, check=False)
-        dt = time.perf_counter() - t0
-        if tmp_out.exists():
-            raw = tmp_out.read_bytes()
-            # the book's copies are presented for a reader; an in-place run writes the
-            # source notebook itself, which keeps its parameters cell and nbval markers
-            store.atomic_write_bytes(dst, raw if run.in_place else present_json(raw))
-            os.chmod(dst, src.stat().st_mode & 0o777 | 0o644)
-    return proc.returncode == 0, dt, (proc.stdout + proc.stderr)[-3000:]
