@@ -200,8 +200,8 @@ def _written(out: Path) -> dict[str, set[str]]:
 def test_a_real_run_writes_exactly_the_declaration(tmp_path, name, monkeypatch):
     """Execute the notebook (papermill, as the pipeline does) into a temporary folder;
     the files it writes are its declared outputs, no more, no less."""
-    # the package hash pinned: a concurrent edit of wmrcore must not rerun the notebook
-    monkeypatch.setattr(tasks, "package_hash", lambda root=None: "pinned")
+    # the package files left out: a concurrent edit of wmrcore must not rerun the notebook
+    monkeypatch.setattr(tasks, "package_dependencies", lambda nb, root=None: [])
     run = tasks.Run(output_dir=tmp_path / "run", params={})
     outcome = tasks.run_pipeline(REG, [name], run, jobs=1, out=lambda s: None)
     assert outcome.ok and outcome.executed == [name], outcome

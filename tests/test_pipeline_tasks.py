@@ -190,29 +190,13 @@ def test_registry_graph_queries():
                   NotebookSpec("y", reads=("x.json",), writes=("y.json",))))
 
 
-def test_package_hash_ignores_the_pipeline_and_stored_outputs(tmp_path):
-    root = tmp_path / "repo"
-    (root / "wmrcore" / "pipeline").mkdir(parents=True)
-    (root / "wmrcore" / "a.py").write_text("x = 1\n")
-    (root / "wmrcore" / "pipeline" / "tasks.py").write_text("y = 1\n")
-    (root / "wmrcore" / "cli.py").write_text("z = 1\n")
-    h0 = tasks.package_hash(root)
-    (root / "wmrcore" / "pipeline" / "tasks.py").write_text("y = 2\n")
-    (root / "wmrcore" / "cli.py").write_text("z = 2\n")
-    assert tasks.package_hash(root) == h0
-    (root / "wmrcore" / "a.py").write_text("x = 2\n")
-    assert tasks.package_hash(root) != h0
-    (root / "environment.txt").write_text("numpy==1\n")
-    assert tasks.package_hash(root) != h0
-
-
-def test_stamp_holds_source_parameters_package(world):
+def test_stamp_holds_source_and_parameters(world):
     reg, run, ex = world
     _go(reg, run, ex, selected=("c",))
     stamp = json.loads((run.state_dir / "stamps" / "c.json").read_text())
     assert stamp["parameters"] == {"seed": 1, "output_dir": str(run.output_dir)}
     assert stamp["notebook"] == tasks.notebook_source_hash(run.notebooks_dir / "c.ipynb")
-    assert stamp["package"] == tasks.package_hash()
+    assert "package" not in stamp    # the package enters by file, module by module
 
 
 def test_reference_run_paths():

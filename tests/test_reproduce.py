@@ -97,8 +97,8 @@ def test_rerun_with_parameters_writes_elsewhere(tmp_path, monkeypatch):
     a second identical rerun executes nothing (doit finds it up to date)."""
     from wmrcore.pipeline import tasks
 
-    # the package hash pinned: a concurrent edit of wmrcore must not rerun the notebook
-    monkeypatch.setattr(tasks, "package_hash", lambda root=None: "pinned")
+    # the package files left out: a concurrent edit of wmrcore must not rerun the notebook
+    monkeypatch.setattr(tasks, "package_dependencies", lambda nb, root=None: [])
     ref_snippet = paths.GENERATED / "table2.md"
     ref_copy = paths.BOOK / "notebooks" / "tab2_controllers.ipynb"
     before = {p: (p.stat().st_mtime_ns if p.exists() else None) for p in (ref_snippet, ref_copy)}

@@ -5,9 +5,10 @@
   :func:`exponential_deviation`, :func:`hold_deviation`, :func:`perturbation_order`,
   :func:`error_bounds` read them; :func:`convergence_check` and
   :func:`convergence_markdown` assemble them for the ``convergence`` notebook.
-* :func:`convergence_study` — the exponential decay of the position error (the claim
-  ``exponential_convergence`` of :mod:`wmrcore.claims`, written by the ``claims``
-  notebook).
+
+The exponential decay of the position error (the claim ``exponential_convergence``),
+:func:`wmrcore.studies.convergence_study`, lives in :mod:`wmrcore.studies.decay`: it
+uses the fold study's root choices, and this module imports nothing of the studies.
 """
 
 from __future__ import annotations
@@ -27,7 +28,7 @@ from .simulate import simulate
 
 __all__ = ["INTERPOLATION", "ConvergenceRun", "convergence_run", "exponential_deviation",
            "perturbation_order", "hold_deviation", "error_bounds", "convergence_check",
-           "convergence_markdown", "convergence_study"]
+           "convergence_markdown"]
 
 INTERPOLATION = paper.INTERPOLATION
 
@@ -236,63 +237,3 @@ def convergence_markdown(result: Mapping[str, Mapping[str, Mapping[str, Any]]], 
             rows.append([s, c, f"{v['e0']:.3f}", f"{100 * v['max_rel']:.2f} %", hold,
                          f"{v['perturbation_order']:.2f}", f"{v['bound_ratio_x']:.4f}", jt])
     return markdown_table(header, rows)
-
-
-def convergence_study(controllers: Sequence[str] = INTERPOLATION, *,
-                      variants: Sequence[str] = (),
-                      gains: Mapping[str, Mapping[str, float]] | None = None,
-                      poses: Sequence[Sequence[float]] = ((0.0, 0.0, 0.0),),
-                      reference: Any = None, T: float = 0.01, tf: float = 40.0,
-                      floor: float = 1e-7) -> dict[str, Any]:
-    """Exponential decay of the position error (Section 3), at a small sample time.
-
-    Each run is fitted by least squares, ``log‖e_p(t)‖ ≈ a − λt``, over its convergence
-    phase: from the first time ``‖e_p‖ ≤ ½‖e_p(0)‖`` until it first falls below
-    ``floor`` (or the end).
-
-    ``variants`` adds C3 under other root rules (names of :data:`ROOT_CHOICES`), marked
-    ``"variant": True`` (information, not part of the paper's claim).
-
-    Returns
-    -------
-    dict
-        ``runs``: one per controller × pose, with ``rate`` λ [1/s], ``r2`` of the fit,
-        ``final_ratio`` ``‖e_p(tf)‖/‖e_p(0)‖`` and the fit window.
-    """
-    from .experiments.gains import table1_gains
-    from .studies.fold import RootChoice
-
-    gains = gains or table1_gains()
-    ref = reference if reference is not None else references.line(start=(1.0, 1.0),
-                                                                   heading=0.0, speed=0.2)
-    X = np.asarray(poses, dtype=float).reshape(-1, 3)
-    runs = []
-    todo = [(c, c, gains[c], False) for c in controllers]
-    todo += [(RootChoice(2, v), f"C3/{v}", gains["C3"], True) for v in variants]
-    for ctrl, c, g, variant in todo:
-        tiled = {k: np.full(len(X), float(v)) for k, v in g.items()}
-        res = simulate(ctrl, tiled, ref, plant="kinematic", T=T, tf=tf, x0=X)
-        err = np.hypot(res.ex, res.ey)
-        for i in range(len(X)):
-            e = err[:, i]
-            e0 = e[0]
-            start = int(np.argmax(e <= 0.5 * e0)) if np.any(e <= 0.5 * e0) else 0
-            below = np.nonzero(e < floor)[0]
-            stop = int(below[0]) if below.size else len(e)
-            tt, le = res.t[start:stop], np.log(np.maximum(e[start:stop], 1e-300))
-            if len(tt) >= 3:
-                A = np.column_stack([np.ones_like(tt), tt])
-                coef, *_ = np.linalg.lstsq(A, le, rcond=None)
-                fit = A @ coef
-                ss = float(np.sum((le - le.mean()) ** 2))
-                r2 = 1.0 - float(np.sum((le - fit) ** 2)) / ss if ss > 0 else 1.0
-                rate = float(-coef[1])
-            else:
-                r2, rate = 1.0, math.inf
-            runs.append({"controller": c, "variant": variant, "x0": X[i].tolist(),
-                         "rate": rate, "r2": r2,
-                         "final_ratio": float(e[-1] / e0), "window": [float(res.t[start]),
-                                                                     float(res.t[stop - 1])]})
-    return {"runs": runs, "T": T, "tf": tf, "reference": {"name": ref.name, **ref.params()},
-            "floor": floor}
-

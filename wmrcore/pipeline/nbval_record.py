@@ -17,9 +17,10 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import pytest
+if TYPE_CHECKING:        # pytest is the test suite's (the extra [dev]), not the book's
+    import pytest
 
 _CELLS: dict[int, dict[str, Any]] = {}
 
@@ -29,16 +30,15 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                      help="write the executed notebook here (wmrcore.pipeline.nbval_record)")
 
 
-@pytest.hookimpl(hookwrapper=True)
-def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo) -> Any:
-    outcome = yield
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo) -> None:
+    """Record the outputs of a notebook cell nbval ran and whether it raised, or its
+    checked outputs differed (the report itself is left to pytest)."""
     if call.when != "call" or not hasattr(item, "cell_num"):
         return
-    rep = outcome.get_result()
     status = "passed"
-    if rep.failed:
-        text = str(call.excinfo.value) if call.excinfo is not None else ""
-        status = "mismatch" if text.startswith("Cell outputs differ") else "error"
+    exc = call.excinfo.value if call.excinfo is not None else None
+    if exc is not None and type(exc).__name__ != "Skipped":
+        status = "mismatch" if str(exc).startswith("Cell outputs differ") else "error"
     _CELLS[item.cell_num] = {"outputs": list(getattr(item, "test_outputs", None) or []),
                              "status": status}
 

@@ -4,9 +4,12 @@ Each selected notebook of the :class:`~wmrcore.pipeline.registry.Registry` becom
 doit task ``nb:NAME`` (run through doit's Python API, ``DoitMain(ModuleTaskLoader(…))``):
 
 * **file_dep** — the notebook's *stamp* (``<state>/stamps/NAME.json``: the hash of the
-  notebook's cells without their stored outputs, the parameters passed to it, and the
-  hash of the ``wmrcore`` package and ``environment.txt``), every file of ``data/paper/``,
-  and each declared read resolved as the notebook itself resolves it
+  notebook's cells without their stored outputs and the parameters passed to it); the
+  package files it uses — the source of every module its imports reach, function-level
+  imports included, and the package data files those read
+  (:mod:`~wmrcore.pipeline.imports`), and ``environment.txt``: editing a module
+  re-executes exactly the notebooks that reach it; every file of ``data/paper/``; and
+  each declared read resolved as the notebook itself resolves it
   (:meth:`wmrcore.paths.Outputs.input`): the run's own file when a selected notebook
   produces it or the run folder already holds it, else the reference result;
 * **targets** — its declared result files, figures and snippets, and its executed copy;
@@ -33,19 +36,16 @@ from typing import Any
 
 from .. import paths, store
 from .execute import papermill_executor
+from .imports import notebook_dependencies
 from .registry import Registry
 
-__all__ = ["Run", "RunOutcome", "Executor", "run_pipeline", "package_hash",
+__all__ = ["Run", "RunOutcome", "Executor", "run_pipeline", "package_dependencies",
            "notebook_source_hash", "resolve_input", "task_dicts", "papermill_executor"]
 
 ROOT = paths.REPO_ROOT
 BOOK_NOTEBOOKS = paths.BOOK / "notebooks"
 
-#: Package files no notebook runs (the pipeline and the command line): editing them
-#: re-executes nothing.
-NOT_HASHED = ("pipeline/", "cli.py", "__main__.py", "reproduce.py")
-
-STAMP_VERSION = 1
+STAMP_VERSION = 2
 
 
 @dataclass
@@ -64,6 +64,9 @@ class Run:
         Where the notebooks are.
     reference_data : pathlib.Path
         The reference results (inputs a rerun did not produce come from here).
+    package_root : pathlib.Path
+        The folder holding the ``wmrcore`` package whose files the tasks depend on
+        (:func:`package_dependencies`; the repository).
     force : bool
         Execute every selected notebook whatever doit's checks say.
     in_place : bool
@@ -74,6 +77,7 @@ class Run:
     params: dict[str, Any] = field(default_factory=dict)
     notebooks_dir: Path = paths.NOTEBOOKS
     reference_data: Path = paths.RESULTS
+    package_root: Path = ROOT
     force: bool = False
     in_place: bool = False
 
@@ -153,31 +157,12 @@ Executor = Callable[[str, Run, Mapping[str, Any]], tuple[bool, float, str]]
 
 # ------------------------------------------------------------------ hashing
 
-def _hash_files(files: Iterable[Path], base: Path = ROOT) -> str:
-    h = hashlib.sha256()
-    for f in sorted(files):
-        try:
-            rel = f.relative_to(base).as_posix()
-        except ValueError:
-            rel = f.as_posix()
-        h.update(rel.encode() + b"\0" + hashlib.sha256(f.read_bytes()).digest())
-    return h.hexdigest()
-
-
-def package_hash(root: Path = ROOT) -> str:
-    """Hash of every file of the ``wmrcore`` package (``*.py`` and package data) and of
-    ``environment.txt`` — except the pipeline and the command line (:data:`NOT_HASHED`)."""
-    pkg = root / "wmrcore"
-    files = []
-    for p in pkg.rglob("*"):
-        if not p.is_file() or "__pycache__" in p.parts or p.suffix in (".pyc", ".pyo"):
-            continue
-        rel = p.relative_to(pkg).as_posix()
-        if any(rel == x or (x.endswith("/") and rel.startswith(x)) for x in NOT_HASHED):
-            continue
-        files.append(p)
+def package_dependencies(notebook: Path, root: Path = ROOT) -> list[Path]:
+    """The package files a notebook's task depends on: the modules its imports reach and
+    the package data files they read (:func:`wmrcore.pipeline.imports.notebook_dependencies`),
+    and ``environment.txt``."""
     env = root / "environment.txt"
-    return _hash_files(files + ([env] if env.exists() else []), root)
+    return notebook_dependencies(notebook, root) + ([env] if env.is_file() else [])
 
 
 def notebook_source_hash(path: Path) -> str:
@@ -220,21 +205,21 @@ def resolve_input(name: str, run: Run, produced_here: bool) -> Path | None:
     return ref if ref.is_file() else None
 
 
-def _file_deps(registry: Registry, name: str, run: Run, params: Mapping[str, Any], pkg: str,
+def _file_deps(registry: Registry, name: str, run: Run, params: Mapping[str, Any],
                made_here: set[str], paper_files: Sequence[Path]) -> list[Path]:
-    """What notebook ``name``'s task depends on: its stamp (notebook source, parameters and
-    package hash; written here when it changed), the paper's data files, and each declared
-    read — the file :func:`resolve_input` finds, and a committed full-size copy of it
-    (which the claims read, :func:`wmrcore.paths.full_size_reference`)."""
+    """What notebook ``name``'s task depends on: its stamp (notebook source and parameters;
+    written here when it changed), the package files its imports reach
+    (:func:`package_dependencies`), the paper's data files, and each declared read — the
+    file :func:`resolve_input` finds, and a committed full-size copy of it (which the
+    claims read, :func:`wmrcore.paths.full_size_reference`)."""
     nb = run.notebooks_dir / f"{name}.ipynb"
     stamp = run.state_dir / "stamps" / f"{name}.json"
     _write_if_changed(stamp, json.dumps({
         "version": STAMP_VERSION,
         "notebook": notebook_source_hash(nb),
         "parameters": store.to_jsonable(params),
-        "package": pkg,
     }, indent=1, sort_keys=True) + "\n")
-    deps = [stamp, *paper_files]
+    deps = [stamp, *package_dependencies(nb, run.package_root), *paper_files]
     for r in registry[name].reads:
         p = resolve_input(r, run, r in made_here and registry.producer.get(r) != name)
         if p is not None:
@@ -244,8 +229,8 @@ def _file_deps(registry: Registry, name: str, run: Run, params: Mapping[str, Any
 
 
 def task_dicts(registry: Registry, selected: Sequence[str], run: Run, executor: Executor,
-               outcome: RunOutcome, out: Callable[[str], None] = print,
-               pkg_hash: str | None = None) -> list[dict[str, Any]]:
+               outcome: RunOutcome, out: Callable[[str], None] = print
+               ) -> list[dict[str, Any]]:
     """The doit task of each selected notebook (writes the stamps as a side effect).
 
     Parameters
@@ -260,8 +245,6 @@ def task_dicts(registry: Registry, selected: Sequence[str], run: Run, executor: 
         Receives executed and failed names.
     out : callable
         Where progress lines go.
-    pkg_hash : str, optional
-        :func:`package_hash` (computed if not given).
 
     Returns
     -------
@@ -270,7 +253,6 @@ def task_dicts(registry: Registry, selected: Sequence[str], run: Run, executor: 
     """
     from .registry import declared_parameters
 
-    pkg = pkg_hash or package_hash()
     made_here = {w for n in selected for w in registry[n].writes}
     paper_files = sorted(p for p in paths.PAPER_DATA.glob("*") if p.is_file())
     lock = threading.Lock()
@@ -279,7 +261,7 @@ def task_dicts(registry: Registry, selected: Sequence[str], run: Run, executor: 
         spec = registry[name]
         nb = run.notebooks_dir / f"{name}.ipynb"
         params = run.notebook_params(name, declared_parameters(nb))
-        deps = _file_deps(registry, name, run, params, pkg, made_here, paper_files)
+        deps = _file_deps(registry, name, run, params, made_here, paper_files)
         targets = ([run.data / w for w in spec.writes]
                    + [run.figures / f for f in spec.figures]
                    + [run.snippets / s for s in spec.snippets])

@@ -17,13 +17,12 @@ batched over trials where the inputs allow it.  By topic:
   :mod:`~wmrcore.studies.why_c3_rule`, time split and limit intervals
   :mod:`~wmrcore.studies.why_c3_accrual`, text :mod:`~wmrcore.studies.why_c3_report`).
 
-:func:`convergence_study` (Section 3's claim) lives in :mod:`wmrcore.convergence` and
-stays importable from here.
+:func:`convergence_study` (Section 3's claim) lives in :mod:`~wmrcore.studies.decay`.
 """
 
 from __future__ import annotations
 
-from ..convergence import convergence_study
+from .decay import convergence_study
 from .fold import ROOT_CHOICES, RootChoice, fold_curve, root_choice_study
 from .gains import (
     ALL,
