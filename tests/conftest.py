@@ -1,11 +1,15 @@
 """Shared fixtures: the book, built and checked once per session in a scratch copy.
 
-The test suite never writes the tracked tree.  ``scratch_check`` copies the repository's
-files into a temporary folder and runs the check there
-(:func:`wmrcore.pipeline.check.run_check`, the same as ``python -m wmrcore reproduce
---check --book``): every notebook executed by papermill in the copy, its results compared
-number by number with the committed ``data/results``, then the copy's book built with
-``jupyter-book build -W`` — one pipeline run serves both the book tests and the check.
+The test suite never writes the tracked tree.  The scratch build copies the repository's
+files into a temporary folder and runs the check there (``python -m wmrcore reproduce
+--check --book --nbval --out DIR``, :func:`wmrcore.pipeline.check.run_check`): every
+notebook executed once, under nbval, in the copy, its results compared number by number
+with the committed ``data/results``, then the copy's book built with ``jupyter-book build
+-W`` from those executed copies — one pipeline run serves nbval, the check and the book
+tests.  It starts in the background as soon as the collected tests are known to need it
+(:func:`pytest_collection_finish`) and runs while the other tests do; the tests on it
+(``slow``, whatever their marks) run last, ``scratch_check`` waiting for it.  A green
+session removes it (``WMR_TEST_KEEP_SCRATCH=1`` keeps it), a red one keeps it.
 ``built_book`` is that copy's HTML.  Each notebook executes once: under nbval, whose
 verdicts ``tests/test_notebooks.py`` reads, and the check and the book use the executed
 copies.  Set ``WMR_TEST_SKIP_BUILD=1`` to use an existing ``_build/html`` instead (it
@@ -23,7 +27,11 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import shutil
+import signal
 import subprocess
+import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -89,11 +97,58 @@ def pytest_collection_modifyitems(session, config, items):
     """The tracked-tree test runs last, whatever the order of collection; tests that need
     the scratch build are ``slow`` and get :data:`SCRATCH_TIMEOUT`."""
     last = [i for i in items if i.nodeid.startswith("tests/test_zz_tracked_tree.py")]
-    items[:] = [i for i in items if i not in last] + last
-    for item in items:
-        if SCRATCH_FIXTURES & set(getattr(item, "fixturenames", ())):
-            item.add_marker(pytest.mark.slow)
-            item.add_marker(pytest.mark.timeout(SCRATCH_TIMEOUT))
+    scratch = [i for i in items if i not in last and _needs_scratch(i)]
+    # the tests on the scratch build run after all others: the build runs in the
+    # background meanwhile (pytest_collection_finish), on the core the tests leave free
+    items[:] = [i for i in items if i not in last and i not in scratch] + scratch + last
+    for item in scratch:
+        item.add_marker(pytest.mark.slow)
+        item.add_marker(pytest.mark.timeout(SCRATCH_TIMEOUT))
+
+
+def _needs_scratch(item) -> bool:
+    return bool(SCRATCH_FIXTURES & set(getattr(item, "fixturenames", ())))
+
+
+#: The scratch build running in the background: its folder, process and log file.
+_BACKGROUND: dict[str, object] = {}
+
+
+def pytest_collection_finish(session):
+    """Start the scratch build (``python -m wmrcore reproduce --check --book --nbval --out
+    DIR``, one subprocess at the numeric pin) as soon as the selected tests are known to
+    need it, so that it runs while the other tests do."""
+    if (os.environ.get("WMR_TEST_SKIP_BUILD") or os.environ.get("WMR_TEST_SCRATCH")
+            or not any(_needs_scratch(i) for i in session.items)):
+        return
+    from wmrcore import numerics
+
+    root = Path(tempfile.mkdtemp(prefix="wmr-test-scratch-"))
+    log = open(root.with_name(root.name + ".log"), "w+", encoding="utf-8")  # noqa: SIM115
+    cmd = [sys.executable, "-m", "wmrcore", "reproduce", "--check", "--book", "--nbval",
+           "-j", "2", "--out", str(root)]
+    proc = subprocess.Popen(cmd, cwd=ROOT, env=numerics.environ(), stdout=log,
+                            stderr=subprocess.STDOUT, start_new_session=True)
+    _BACKGROUND.update(root=root, proc=proc, log=log)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """End the background build if the session ends before it did (interrupted, or no
+    test waited for it)."""
+    proc = _BACKGROUND.get("proc")
+    if not isinstance(proc, subprocess.Popen):
+        return
+    if proc.poll() is None:
+        try:
+            os.killpg(proc.pid, signal.SIGTERM)
+        except ProcessLookupError:
+            pass
+        proc.wait()
+    if exitstatus == 0 and not os.environ.get("WMR_TEST_KEEP_SCRATCH"):
+        # a green session leaves nothing behind; a red one keeps the build to look at
+        root = Path(_BACKGROUND["root"])
+        shutil.rmtree(root, ignore_errors=True)
+        root.with_name(root.name + ".log").unlink(missing_ok=True)
 
 
 @pytest.fixture(scope="session")
@@ -122,7 +177,7 @@ class ScratchCheck:
 
 
 @pytest.fixture(scope="session")
-def scratch_check(tmp_path_factory) -> ScratchCheck:
+def scratch_check(request) -> ScratchCheck:
     """Every notebook executed once, under nbval, in a scratch copy, checked against
     ``data/results``, and the copy's book built from those executed copies (``python -m
     wmrcore reproduce --check --book --nbval``)."""
@@ -137,15 +192,16 @@ def scratch_check(tmp_path_factory) -> ScratchCheck:
             pytest.fail(f"WMR_TEST_SCRATCH is set but {saved} does not exist")
         rec = json.loads(saved.read_text(encoding="utf-8"))
         return ScratchCheck(root, rec["status"], rec["log"])
-    from wmrcore.pipeline.check import run_check
-
-    root = tmp_path_factory.mktemp("scratch-repo")
-    lines: list[str] = []
-    status = run_check(root, build=True, jobs=2, nbval=True, out=lines.append)
+    if "proc" not in _BACKGROUND:        # not started (a test run by hand): start it now
+        pytest_collection_finish(request.session)
+    root, proc, log = _BACKGROUND["root"], _BACKGROUND["proc"], _BACKGROUND["log"]
+    status = proc.wait(timeout=SCRATCH_TIMEOUT)
+    log.seek(0)
+    text = log.read()
     (root / ".cache").mkdir(parents=True, exist_ok=True)
     (root / ".cache" / "scratch_check.json").write_text(
-        json.dumps({"status": status, "log": "\n".join(lines)}), encoding="utf-8")
-    return ScratchCheck(root, status, "\n".join(lines))
+        json.dumps({"status": status, "log": text}), encoding="utf-8")
+    return ScratchCheck(root, status, text)
 
 
 @pytest.fixture(scope="session")
