@@ -3,8 +3,8 @@
 A tiny notebook runs under ``pytest --nbval-lax -p wmrcore.pipeline.nbval_record``: a
 checked cell whose committed output is right, one whose committed output is wrong, a
 cell that raises and a cell after it.  The recorded notebook holds the outputs the kernel
-produced (the wrong committed output replaced), and the cell report names the mismatch
-and the error.
+produced (the wrong committed output replaced; no value of a cell ending with ``;``, as
+IPython shows none), and the cell report names the mismatch and the error.
 """
 
 from __future__ import annotations
@@ -31,7 +31,9 @@ def test_nbval_run_records_outputs_and_names_mismatch_and_error(tmp_path: Path):
                 _cell("# NBVAL_CHECK_OUTPUT\nprint(1 + 1)", "2\n"),
                 _cell("# NBVAL_CHECK_OUTPUT\nprint(2 + 2)", "5\n"),
                 _cell("raise ValueError('boom')"),
-                _cell("print('after')")]
+                _cell("print('after')"),
+                _cell("x = 3\nx;"),            # IPython shows no value after ';'
+                _cell("x  # shown")]
     src = tmp_path / "t.ipynb"
     nbformat.write(nb, str(src))
     out = tmp_path / "out.ipynb"
@@ -49,4 +51,6 @@ def test_nbval_run_records_outputs_and_names_mismatch_and_error(tmp_path: Path):
         "2\n", "4\n", "after\n"]
     assert code[2].outputs[0]["output_type"] == "error"
     assert code[2].outputs[0]["ename"] == "ValueError"
-    assert [c.execution_count for c in code] == [1, 2, 3, 4]
+    assert [c.execution_count for c in code] == [1, 2, 3, 4, 5, 6]
+    assert code[4].outputs == []
+    assert code[5].outputs[0]["data"]["text/plain"] == "3"

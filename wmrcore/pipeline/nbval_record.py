@@ -5,7 +5,8 @@
 
 * ``OUT.ipynb`` — ``NB.ipynb`` with every code cell's outputs replaced by those the
   kernel produced in this run (cells nbval did not reach keep no output; the timing
-  metadata an earlier papermill run left is dropped);
+  metadata an earlier papermill run left is dropped; the value of a cell ending with
+  ``;`` is dropped, as IPython would, :func:`_quiet`);
 * ``OUT.cells.json`` — ``{"errors": [...], "mismatches": [...]}``: the code cells (counted
   from 0, nbval's numbering) that raised, and those whose checked outputs differ from the
   committed ones.
@@ -43,6 +44,21 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo) -> None:
                              "status": status}
 
 
+def _quiet(source: str) -> bool:
+    """True when IPython would not display the cell's value (its last expression ends
+    with ``;``).  nbval executes with ``store_history=False``, so the kernel cannot tell
+    (IPython reads the cell back from its history) and sends the value anyway; a
+    notebook run elsewhere (papermill, Jupyter) shows none, so the record drops it."""
+    from IPython.core.displayhook import DisplayHook
+    from IPython.core.inputtransformer2 import TransformerManager
+
+    try:
+        code = TransformerManager().transform_cell(source)
+        return DisplayHook.semicolon_at_end_of_expression(code)
+    except (SyntaxError, ValueError, IndexError):
+        return False
+
+
 def pytest_sessionfinish(session: pytest.Session) -> None:
     target = session.config.getoption("--nbval-record")
     if not target:
@@ -64,7 +80,10 @@ def pytest_sessionfinish(session: pytest.Session) -> None:
             cell.outputs, cell.execution_count = [], None
             continue
         count += 1
-        cell.outputs = [nbformat.from_dict(dict(o)) for o in got["outputs"]]
+        outputs = got["outputs"]
+        if _quiet(cell.source):
+            outputs = [o for o in outputs if o.get("output_type") != "execute_result"]
+        cell.outputs = [nbformat.from_dict(dict(o)) for o in outputs]
         cell.execution_count = count
     out = Path(target)
     nbformat.write(nb, str(out))
