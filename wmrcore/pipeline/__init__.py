@@ -7,7 +7,11 @@
 * :mod:`~wmrcore.pipeline.params` — parameter files and their rules, checked before any
   notebook starts;
 * :mod:`~wmrcore.pipeline.tasks` — the notebooks as doit tasks (file dependencies,
-  targets, MD5 checks, parallel workers), executed by papermill;
+  targets, MD5 checks, parallel workers);
+* :mod:`~wmrcore.pipeline.imports` — the package modules and data files a notebook's
+  imports reach (its task's package dependencies);
+* :mod:`~wmrcore.pipeline.execute` — one notebook executed by papermill, or by nbval
+  (``--nbval``: the test suite's scratch build);
 * :mod:`~wmrcore.pipeline.diff` — ``verdict_diff.md`` of a rerun (verdicts, paired costs);
 * :mod:`~wmrcore.pipeline.figure_map` — paper figure/table → chapter → notebook → files;
 * :mod:`~wmrcore.pipeline.present` — the executed copy as the book shows it;
