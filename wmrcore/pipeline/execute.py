@@ -35,8 +35,8 @@ import yaml
 from .. import numerics, paths, store
 from .present import present_json
 
-if TYPE_CHECKING:
-    from .tasks import Run
+if TYPE_CHECKING:         # qualified: the API page has two classes named Run
+    import wmrcore.pipeline.tasks
 
 __all__ = ["kernel_env", "papermill_executor", "nbval_executor", "nbval_report_path",
            "NBVAL_SANITIZE"]
@@ -47,7 +47,7 @@ ROOT = paths.REPO_ROOT
 NBVAL_SANITIZE = ROOT / "tests" / "nbval_sanitize.cfg"
 
 
-def kernel_env(run: Run) -> dict[str, str]:
+def kernel_env(run: wmrcore.pipeline.tasks.Run) -> dict[str, str]:
     """The kernel's environment: this process's, at the numeric pin
     (:func:`wmrcore.numerics.environ`), with the run's output folder."""
     env = numerics.environ()
@@ -62,7 +62,7 @@ def kernel_env(run: Run) -> dict[str, str]:
     return env
 
 
-def _save(raw: bytes, run: Run, name: str) -> None:
+def _save(raw: bytes, run: wmrcore.pipeline.tasks.Run, name: str) -> None:
     """Write the executed copy of ``name`` (presented unless the run is in place)."""
     src, dst = run.notebooks_dir / f"{name}.ipynb", run.executed(name)
     dst.parent.mkdir(parents=True, exist_ok=True)
@@ -72,7 +72,7 @@ def _save(raw: bytes, run: Run, name: str) -> None:
     os.chmod(dst, src.stat().st_mode & 0o777 | 0o644)
 
 
-def papermill_executor(name: str, run: Run, params: Mapping[str, Any]
+def papermill_executor(name: str, run: wmrcore.pipeline.tasks.Run, params: Mapping[str, Any]
                        ) -> tuple[bool, float, str]:
     """Execute one notebook through papermill in a subprocess.
 
@@ -102,12 +102,12 @@ def papermill_executor(name: str, run: Run, params: Mapping[str, Any]
     return proc.returncode == 0, dt, (proc.stdout + proc.stderr)[-3000:]
 
 
-def nbval_report_path(run: Run, name: str) -> Path:
+def nbval_report_path(run: wmrcore.pipeline.tasks.Run, name: str) -> Path:
     """Where :func:`nbval_executor` writes nbval's verdict on ``name``."""
     return run.state_dir / "nbval" / f"{name}.json"
 
 
-def nbval_executor(name: str, run: Run, params: Mapping[str, Any]
+def nbval_executor(name: str, run: wmrcore.pipeline.tasks.Run, params: Mapping[str, Any]
                    ) -> tuple[bool, float, str]:
     """Execute one notebook of a reference run under nbval (see the module docstring).
 
