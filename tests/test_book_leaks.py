@@ -25,7 +25,7 @@ import pytest
 
 from wmrcore import claims, front_page, paths, store
 from wmrcore.claims import page, versions
-from wmrcore.claims.render import typeset
+from wmrcore.claims.typeset import typeset
 
 ROOT = Path(__file__).resolve().parents[1]
 BOOK = ROOT / "book"

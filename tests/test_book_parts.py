@@ -13,7 +13,7 @@ import pytest
 from PIL import Image
 
 from wmrcore.pipeline import full, present, revision
-from wmrcore.plotting import animation, style
+from wmrcore.plotting import animation, legibility, style
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -81,7 +81,7 @@ def test_save_figure_records_the_smallest_font(tmp_path):
 
 def test_rendered_font_px_closed_form():
     # 9 pt at 130 dpi = 16.25 px in the file; shown at half its width: 8.125 px
-    assert style.rendered_font_px(9, 130, 1000, 500) == pytest.approx(9 * 130 / 72 / 2)
+    assert legibility.rendered_font_px(9, 130, 1000, 500) == pytest.approx(9 * 130 / 72 / 2)
 
 
 def test_revision_is_the_checkout_head():

@@ -30,7 +30,7 @@ import pytest
 from PIL import Image
 from test_browser import chromium
 
-from wmrcore.plotting.style import DPI_KEY, LEGIBLE_PX, MIN_FONT_KEY, rendered_font_px
+from wmrcore.plotting.legibility import DPI_KEY, LEGIBLE_PX, MIN_FONT_KEY, rendered_font_px
 
 ROOT = Path(__file__).resolve().parents[1]
 

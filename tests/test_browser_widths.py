@@ -34,7 +34,7 @@ from test_browser import MEASURED, _need_chromium
 
 PHONE, PHONE_H = 390, 844
 DESK, DESK_H = 1400, 1000
-#: smallest text a reader is asked to read [CSS px] (wmrcore.plotting.style.LEGIBLE_PX)
+#: smallest text a reader is asked to read [CSS px] (wmrcore.plotting.legibility.LEGIBLE_PX)
 LEGIBLE = 9.0
 
 #: pages checked at both widths: the chapters and the appendix notebooks with figures
@@ -322,29 +322,33 @@ def test_every_internal_link_resolves(built_book: Path):
 
 
 def test_claims_map_links_name_their_anchor(built_book: Path):
-    text = (built_book / "reproduction.html").read_text(encoding="utf-8")
-    to_maps = [h for h in _links(text) if urlsplit(h).path.endswith("maps.html")]
-    assert to_maps, "the claims chapter links no map"
+    # the claim blocks (appendix page claim_details) say "What explains it" and link the
+    # map or the "why C3" study that does: each such link lands on its own section
+    text = (built_book / "claim_details.html").read_text(encoding="utf-8")
+    targets = ("maps.html", "why_c3.html")
+    to_maps = [h for h in _links(text) if urlsplit(h).path.endswith(targets)]
+    assert to_maps, "the claim blocks link no map and no study"
     bare = sorted({h for h in to_maps if not urlsplit(h).fragment})
-    # the chapter may name the maps chapter as a whole once per claim ("chapter maps");
-    # every claim that has a map must also link its own section
-    claims_with_map = text.count("The map that explains it")
+    claims_with_map = text.count("What explains it")
     anchored = [h for h in to_maps if urlsplit(h).fragment]
     assert len(anchored) >= claims_with_map > 0, (
-        f"{claims_with_map} claims name a map but only {len(anchored)} links to maps.html "
-        f"carry an anchor (bare: {bare})")
+        f"{claims_with_map} claims name what explains them but only {len(anchored)} links "
+        f"to {' or '.join(targets)} carry an anchor (bare: {bare})")
 
 
 @pytest.mark.browser
 def test_claim_link_opens_its_block(built_book: Path, tmp_path: Path):
     exe = _need_chromium()
     intro = (built_book / "intro.html").read_text(encoding="utf-8")
-    hashes = sorted({"#" + urlsplit(h).fragment for h in _links(intro)
-                     if urlsplit(h).path.endswith("reproduction.html")
-                     and urlsplit(h).fragment.startswith("claim-")})
-    assert hashes, "page one links no claim"
+    links = {(urlsplit(h).path.rsplit("/", 1)[-1], urlsplit(h).fragment)
+             for h in _links(intro) if urlsplit(h).fragment.startswith("claim-")}
+    assert links, "page one links no claim"
+    pages = {p for p, _ in links}
+    assert len(pages) == 1, f"page one's claim links go to several pages: {sorted(pages)}"
+    page = pages.pop()
+    hashes = sorted("#" + f for _, f in links)
     js = _CLAIM_JS.replace("HASHES", json.dumps(hashes))
-    res = run_probe(exe, built_book, "reproduction.html", js, tmp_path, DESK, DESK_H,
+    res = run_probe(exe, built_book, page, js, tmp_path, DESK, DESK_H,
                     fragment=hashes[0], budget=4000 + 400 * len(hashes))
     assert len(res["results"]) == len(hashes)
     bad = [r for r in res["results"] if not (r["found"] and r["open"] and r["in_view"])]

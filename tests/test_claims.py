@@ -55,7 +55,7 @@ def test_registry_loads_and_every_claim_has_a_criterion():
                  "improvement_20", "sample_size", "exponential_convergence"):
         assert need in ids
     md = claims.criteria_markdown(reg)
-    from wmrcore.claims.render import typeset
+    from wmrcore.claims.typeset import typeset
     for c in reg["claims"]:                 # the text as the book prints it (CΦ, ±, √)
         assert typeset(c["criterion"]["text"]) in md
 

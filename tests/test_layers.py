@@ -35,8 +35,8 @@ LAYERS: dict[str, int] = {
                     BOOK),
 }
 
-_PROSE = ("a chapter-prose builder, being rewritten now; the lead moves it to the book "
-          "layer after that rewrite")
+_PROSE = ("a chapter-prose builder still inside a science package; it moves to the book "
+          "layer (issue 33's open item)")
 _ENGINE = ("a study judged with the verdict engine's rule (the interval rule of "
            "outcome/paired, the live criteria of claims): to go when the engine's "
            "statistics move below the studies")
@@ -51,6 +51,8 @@ EXEMPT: dict[tuple[str, str], str] = {
     ("wmrcore.maps.physics_report", "wmrcore.claims.inputs"): _PROSE,
     ("wmrcore.maps.physics_report", "wmrcore.claims.versions"): _PROSE,
     ("wmrcore.studies.why_c3_report", "wmrcore.outcome"): _PROSE,
+    ("wmrcore.experiments.report", "wmrcore.outcome"): _PROSE,
+    ("wmrcore.experiments.report", "wmrcore.paired"): _PROSE,
     ("wmrcore.maps.mce_grid", "wmrcore.claims.versions"): _ENGINE,
     ("wmrcore.maps.mce_grid", "wmrcore.outcome"): _ENGINE,
     ("wmrcore.maps.physics", "wmrcore.claims.versions"): _ENGINE,

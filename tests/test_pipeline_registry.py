@@ -207,6 +207,10 @@ def test_a_real_run_writes_exactly_the_declaration(tmp_path, name, monkeypatch):
     assert outcome.ok and outcome.executed == [name], outcome
     spec = REG[name]
     got = _written(tmp_path / "run")
+    # a phone variant (plotting.phone) belongs to its declared figure, never alone
+    phones = {f for f in got["figures"] if f.endswith(".phone.png")}
+    assert {f.replace(".phone.png", ".png") for f in phones} <= set(spec.figures)
+    got["figures"] -= phones
     assert got == {"writes": set(spec.writes), "figures": set(spec.figures),
                    "snippets": set(spec.snippets)}
     for w in spec.writes:      # every result with its provenance record

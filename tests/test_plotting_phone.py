@@ -9,15 +9,8 @@ import pytest
 from PIL import Image
 
 from wmrcore.plotting import phone
-from wmrcore.plotting.style import (
-    DPI_KEY,
-    LEGIBLE_PX,
-    MIN_FONT_KEY,
-    apply_style,
-    legend_below,
-    new_figure,
-    save_figure,
-)
+from wmrcore.plotting.legibility import DPI_KEY, LEGIBLE_PX, MIN_FONT_KEY
+from wmrcore.plotting.style import apply_style, legend_below, new_figure, save_figure
 
 
 def _legible(png) -> float:

@@ -3,7 +3,7 @@
 ``wmrcore.plotting.save_figure`` records in each PNG the smallest font size of the figure
 [pt] and its resolution [dpi] (text chunks ``wmr:min_font_pt``, ``wmr:dpi``). A figure
 ``W`` pixels wide whose smallest text is ``s`` pixels in the file shows that text at
-9 px or more (:data:`wmrcore.plotting.style.LEGIBLE_PX`) whenever it is displayed at
+9 px or more (:data:`wmrcore.plotting.legibility.LEGIBLE_PX`) whenever it is displayed at
 least ``W · 9 / s`` CSS pixels wide. On ``html-page-context`` every ``<img>`` whose
 PNG carries the record gets that width as its ``min-width`` (CSS variable
 ``--wmr-legible``; class ``wmr-legible``). Where the notebook also saved a phone variant
@@ -26,8 +26,8 @@ from typing import Any
 
 from PIL import Image
 
+from wmrcore.plotting.legibility import DPI_KEY, LEGIBLE_PX, MIN_FONT_KEY
 from wmrcore.plotting.phone import PHONE_COLUMN_PX
-from wmrcore.plotting.style import DPI_KEY, LEGIBLE_PX, MIN_FONT_KEY
 
 #: the phone variant of ``<name>.png`` (:mod:`wmrcore.plotting.phone`), served on screens
 #: up to PHONE_MAX_PX wide

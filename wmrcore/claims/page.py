@@ -20,7 +20,7 @@ from ..reporting import cell, markdown_table, stable
 from .engine import Verdict
 from .evidence_orderings import OrderingEvidence, SteadyEvidence
 from .evidence_sizes import ImprovementEvidence, RatioEvidence, size_words
-from .render import typeset
+from .typeset import typeset
 
 __all__ = ["MAPS", "VERDICTS_V3", "VERDICTS_V2", "VERDICTS_V1", "anchor", "counts_markdown",
            "summary_markdown", "compact_table_markdown", "details_markdown",
@@ -239,7 +239,7 @@ def details_markdown(verdicts: Sequence[Verdict], section: Mapping[str, Any],
         link = _map_link(v)
         if link:
             where = MAPS[v.id][0]
-            chapter = "{doc}`/maps`" if where.startswith("/") else "{doc}`/why_c3`"
+            chapter = "{doc}`/why_c3`" if where.startswith("why-c3") else "{doc}`/maps`"
             lines += ["", f"**What explains it**: {link} (chapter {chapter})."]
         lines += ["", ":::", ""]
         blocks.append("\n".join(lines))

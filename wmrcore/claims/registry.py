@@ -16,6 +16,7 @@ from typing import Any
 
 from .. import paper
 from ..outcome import Outcome
+from .typeset import typeset
 
 __all__ = ["CLAIMS_FILE", "VERDICTS", "INTERPOLATION", "COMPARISON", "ALL", "V1_KINDS",
            "load_claims", "check_claims", "criteria_markdown"]
@@ -71,5 +72,4 @@ def criteria_markdown(registry: Mapping[str, Any] | None = None) -> str:
         inputs = ", ".join(f"`{i}`" for i in c["inputs"]) or "none (computed from eq. 20)"
         lines.append(f"- **{c['short']}** ({c['where']}; inputs {inputs}): "
                      f"{c['criterion']['text']}")
-    from .render import typeset  # render imports this module
     return typeset("\n".join(lines) + "\n")

@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
+from .legibility import LEGIBLE_PX, min_font_pt, rendered_font_px
 from .style import (
     CONTROLLER_COLORS,
-    LEGIBLE_PX,
     apply_style,
     controller_color,
-    min_font_pt,
     new_figure,
-    rendered_font_px,
     save_figure,
 )
 

@@ -1,6 +1,6 @@
 """The phone variant of a figure: the same figure, its panels stacked in one column.
 
-A figure whose smallest text would be shown below :data:`~wmrcore.plotting.style.LEGIBLE_PX`
+A figure whose smallest text would be shown below :data:`~wmrcore.plotting.legibility.LEGIBLE_PX`
 in a phone's text column (:data:`PHONE_COLUMN_PX`) gets a second PNG beside it,
 ``<name>.phone.png``, drawn from the same figure object in the same notebook run (a copy
 of it, so the figure itself is left as it was): every panel in its own row, in reading
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 
-from .style import LEGIBLE_PX
+from .legibility import DPI_KEY, LEGIBLE_PX, MIN_FONT_KEY, legibility_metadata
 
 __all__ = ["PHONE_COLUMN_PX", "PHONE_MAX_WIDTH_PX", "phone_path", "needs_phone",
            "stacked_copy", "save_phone_variant"]
@@ -176,7 +176,6 @@ def save_phone_variant(fig, path: str | Path, font_pt: float, dpi: float,
         return None
     from PIL import Image
 
-    from .style import DPI_KEY, MIN_FONT_KEY, legibility_metadata
 
     width_in = None
     for _ in range(_TRIES):
