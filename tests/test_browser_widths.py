@@ -340,8 +340,10 @@ def test_claims_map_links_name_their_anchor(built_book: Path):
 def test_claim_link_opens_its_block(built_book: Path, tmp_path: Path):
     exe = _need_chromium()
     intro = (built_book / "intro.html").read_text(encoding="utf-8")
+    # links to another page's claim block (a same-page "#claim-by-claim" is a heading)
     links = {(urlsplit(h).path.rsplit("/", 1)[-1], urlsplit(h).fragment)
-             for h in _links(intro) if urlsplit(h).fragment.startswith("claim-")}
+             for h in _links(intro)
+             if urlsplit(h).path and urlsplit(h).fragment.startswith("claim-")}
     assert links, "page one links no claim"
     pages = {p for p, _ in links}
     assert len(pages) == 1, f"page one's claim links go to several pages: {sorted(pages)}"
